@@ -1,0 +1,9 @@
+# Root config: `python scripts/train.py task=grasp stage=fixed_height`.
+defaults:
+  - vdemo_schema
+  - task: grasp
+  - stage: fixed_height
+  - _self_
+
+seed: 0
+num_envs: 1

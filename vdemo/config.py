@@ -1,0 +1,199 @@
+"""Typed configuration: dataclasses registered in Hydra's ConfigStore, plus range checks.
+
+The YAML files under ``conf/`` fill these schemas, so a misspelt key fails when Hydra
+composes the config. ``validate`` checks values (ranges, names) and raises ``ConfigError``
+naming the offending key. ``load_config`` composes the same tree from Python (tests, notebooks).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
+TASKS = ("grasp", "place")
+GRASP_TYPES = ("top", "side")
+
+
+class ConfigError(ValueError):
+    """A configuration value is out of range or names something that does not exist."""
+
+
+@dataclass
+class PhysicsConfig:
+    # MuJoCo step. The authors' Unity step is 0.01 s; in MuJoCo a 1 kg cylinder held by
+    # friction slips out at 0.01 s and holds at 0.005 s, so we halve it.
+    timestep: float = 0.005
+    # One decision per 0.05 s: ML-Agents' default DecisionPeriod (5) x the authors' 0.01 s.
+    control_timestep: float = 0.05
+    impratio: float = 50.0  # friction-to-normal impedance ratio; stops grasp creep
+    pad_friction: float = 1.0  # rubber finger pads (the object keeps 0.6)
+    finger_kp: float = 2000.0  # N/m servo gain per finger
+    finger_force: float = 60.0  # N, per-finger force limit
+    # Authors: the gripper closes 0.03 of the gap per 0.01 s step -> tau = -0.01/ln(0.97)
+    finger_timeconst: float = 0.328
+
+
+@dataclass
+class ActionConfig:
+    max_translation: float = 0.005  # M_P, m per decision (authors)
+    max_rotation_deg: float = 1.0  # M_theta, degrees per decision (authors)
+
+
+@dataclass
+class WorldConfig:
+    # End-effector spawn region (paper: 0.3 x 0.06 x 0.23 m above the table).
+    gripper_low: list[float] = field(default_factory=lambda: [-0.15, -0.03, 0.15])
+    gripper_high: list[float] = field(default_factory=lambda: [0.15, 0.03, 0.38])
+    # Object area on the table (paper: 0.6 x 0.297 m).
+    object_low: list[float] = field(default_factory=lambda: [-0.3, -0.1485])
+    object_high: list[float] = field(default_factory=lambda: [0.3, 0.1485])
+    # Region the target is clamped to; leaving it (plus margin) fails the episode.
+    region_low: list[float] = field(default_factory=lambda: [-0.45, -0.3, 0.0])
+    region_high: list[float] = field(default_factory=lambda: [0.45, 0.3, 0.5])
+    region_margin: float = 0.03
+    object_diameter: list[float] = field(default_factory=lambda: [0.03, 0.04])
+    object_mass: list[float] = field(default_factory=lambda: [0.5, 1.0])
+    object_friction: float = 0.6
+
+
+@dataclass
+class GraspSignalConfig:
+    force_threshold: float = 5.0  # N, summed normal force of both pads on the object
+    release_patience: int = 3  # decisions without G after a grasp before "released"
+
+
+@dataclass
+class EnvConfig:
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    action: ActionConfig = field(default_factory=ActionConfig)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    grasp_signal: GraspSignalConfig = field(default_factory=GraspSignalConfig)
+
+
+@dataclass
+class TaskConfig:
+    name: str = MISSING
+    max_steps: int = 400
+    # grasp-and-lift
+    grasp_types: list[str] = field(default_factory=lambda: list(GRASP_TYPES))
+    reward_grasp: float = 0.5  # R_grasp, once when a grasp of the right type starts
+    reward_lift: float = 1.0  # R_lift, at success
+    lift_height: float = 0.026  # m above the start while grasped (paper)
+    top_max_tilt_deg: float = 30.0  # top: approach axis within this of straight down
+    side_max_tilt_deg: float = 30.0  # side: approach axis within this of horizontal
+    # place
+    reward_place: float = 0.1  # R_place, each step in the zone and upright
+    n_place: int = 10  # consecutive placed steps for success
+    zone_distance: float = 0.2  # m from the object's start (paper)
+    zone_radius: float = 0.02  # m, the base centre must lie within it
+    zone_tolerance: float = 0.01  # m, vertical distance of base to zone that counts as contact
+    zone_max_height: float = 0.15  # m above the table
+    upright_max_deg: float = 10.0
+    grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
+
+
+@dataclass
+class StageConfig:
+    name: str = MISSING
+    object_height: list[float] = field(default_factory=lambda: [0.08, 0.08])
+
+
+@dataclass
+class RenderConfig:
+    width: int = 640
+    height: int = 480
+    camera: str = "front"
+
+
+@dataclass
+class VdemoConfig:
+    task: TaskConfig = MISSING
+    stage: StageConfig = MISSING
+    env: EnvConfig = field(default_factory=EnvConfig)
+    render: RenderConfig = field(default_factory=RenderConfig)
+    seed: int = 0
+    num_envs: int = 1
+
+
+def register_configs() -> None:
+    cs = ConfigStore.instance()
+    cs.store(name="vdemo_schema", node=VdemoConfig)
+    cs.store(group="task", name="task_schema", node=TaskConfig)
+    cs.store(group="stage", name="stage_schema", node=StageConfig)
+
+
+def load_config(overrides: list[str] | None = None, config_name: str = "config") -> DictConfig:
+    """Compose ``conf/`` with Hydra's compose API (no output folder, no logging)."""
+    from hydra import compose, initialize_config_dir
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name=config_name, overrides=list(overrides or []))
+    validate(cfg)
+    return cfg
+
+
+def _range(cfg: DictConfig, key: str, lo: float | None = None, hi: float | None = None):
+    value = OmegaConf.select(cfg, key)
+    values = list(value) if OmegaConf.is_list(value) or isinstance(value, list) else [value]
+    for v in values:
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            raise ConfigError(f"{key}={value} is out of range [{lo}, {hi}]")
+
+
+def _interval(cfg: DictConfig, key: str, lo: float, hi: float, n: int = 2):
+    value = list(OmegaConf.select(cfg, key))
+    if len(value) != n:
+        raise ConfigError(f"{key}={value} must have {n} entries")
+    _range(cfg, key, lo, hi)
+    if value[0] > value[1]:
+        raise ConfigError(f"{key}={value}: lower bound above upper bound")
+
+
+def _box(cfg: DictConfig, low: str, high: str, n: int):
+    lo, hi = list(OmegaConf.select(cfg, low)), list(OmegaConf.select(cfg, high))
+    if len(lo) != n or len(hi) != n:
+        raise ConfigError(f"{low} and {high} must have {n} entries each")
+    if any(a > b for a, b in zip(lo, hi)):
+        raise ConfigError(f"{low}={lo} is above {high}={hi}")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Raise ``ConfigError`` naming the first key whose value cannot work."""
+    if cfg.task.name not in TASKS:
+        raise ConfigError(f"task.name={cfg.task.name!r} is unknown; choose one of {TASKS}")
+    for t in cfg.task.grasp_types:
+        if t not in GRASP_TYPES:
+            raise ConfigError(f"task.grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
+    if len(cfg.task.grasp_types) == 0:
+        raise ConfigError("task.grasp_types is empty")
+    _range(cfg, "env.physics.timestep", 1e-4, 0.02)
+    ratio = cfg.env.physics.control_timestep / cfg.env.physics.timestep
+    if ratio < 1 or abs(ratio - round(ratio)) > 1e-6:
+        raise ConfigError(
+            f"env.physics.control_timestep={cfg.env.physics.control_timestep} must be a "
+            f"positive multiple of env.physics.timestep={cfg.env.physics.timestep}"
+        )
+    _range(cfg, "env.action.max_translation", 1e-5, 0.1)
+    _range(cfg, "env.action.max_rotation_deg", 1e-3, 45.0)
+    _range(cfg, "env.grasp_signal.force_threshold", 0.0, None)
+    _range(cfg, "env.grasp_signal.release_patience", 1, None)
+    _interval(cfg, "env.world.object_diameter", 0.005, 0.05)  # the gripper opens 50 mm
+    _interval(cfg, "env.world.object_mass", 1e-3, 5.0)
+    _interval(cfg, "stage.object_height", 0.02, 0.3)
+    _box(cfg, "env.world.gripper_low", "env.world.gripper_high", 3)
+    _box(cfg, "env.world.object_low", "env.world.object_high", 2)
+    _box(cfg, "env.world.region_low", "env.world.region_high", 3)
+    _range(cfg, "task.max_steps", 1, None)
+    _range(cfg, "task.lift_height", 0.0, 0.3)
+    _range(cfg, "task.n_place", 1, None)
+    _range(cfg, "task.zone_distance", 0.0, 0.5)
+    _range(cfg, "task.top_max_tilt_deg", 0.0, 90.0)
+    _range(cfg, "task.side_max_tilt_deg", 0.0, 90.0)
+    _range(cfg, "task.upright_max_deg", 0.0, 90.0)
+    _range(cfg, "num_envs", 1, None)

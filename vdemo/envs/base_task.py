@@ -1,0 +1,118 @@
+"""What grasp-and-lift and place share: the action model (paper §4.3) and failure checks.
+
+Action a = (dP, dq, C) as 8 numbers: dP is clipped to M_P, dq normalised and its angle
+clipped to M_theta, then P_target += dP (world axes), q_target = q_target * dq (target axes,
+so that dq = q_target^-1 q_controller as in §4.4), and P_target is clamped to the region.
+C >= 0.5 closes. All randomness comes from ``self.random`` (dm_control seeding).
+"""
+
+from __future__ import annotations
+
+import collections
+
+import numpy as np
+from dm_control.suite import base
+from dm_env import specs
+
+from vdemo.envs import geometry as geo
+from vdemo.envs.observations import Layout
+
+ACTION_SIZE = 8  # dP (3), dq (4), C (1)
+
+
+def process_action(action: np.ndarray, max_translation: float, max_rotation: float):
+    """Clip a raw action; returns (dP, dq, close). Shared with the teleoperation mapping."""
+    action = np.asarray(action, np.float64).reshape(-1)
+    if action.size != ACTION_SIZE:
+        raise ValueError(f"action has {action.size} numbers, expected {ACTION_SIZE}")
+    dp = geo.clip_norm(np.nan_to_num(action[:3]), max_translation)
+    dq = geo.clip_rotation(action[3:7], max_rotation)
+    return dp, dq, bool(action[7] >= 0.5)
+
+
+class GripperTask(base.Task):
+    layout: Layout
+
+    def __init__(self, cfg, random=None):
+        super().__init__(random=random)
+        self.cfg = cfg
+        w = cfg.env.world
+        self._region_low = np.array(w.region_low, np.float64)
+        self._region_high = np.array(w.region_high, np.float64)
+        self._max_translation = float(cfg.env.action.max_translation)
+        self._max_rotation = np.deg2rad(float(cfg.env.action.max_rotation_deg))
+        self.target_pos = np.zeros(3)
+        self.target_quat = np.array([1.0, 0, 0, 0])
+        self.success = False
+        self.failure = ""
+        self._discount = 1.0
+
+    # ---- dm_control Task API -----------------------------------------------------
+    def action_spec(self, physics):
+        low = np.array([-1.0] * 3 + [-1.0] * 4 + [0.0], np.float32)
+        high = np.array([1.0] * 3 + [1.0] * 4 + [1.0], np.float32)
+        return specs.BoundedArray((ACTION_SIZE,), np.float32, low, high, name="action")
+
+    def observation_spec(self, physics):
+        return collections.OrderedDict(
+            observation=specs.Array((self.layout.size,), np.float32, name="observation"),
+            success=specs.Array((1,), np.bool_, name="success"),
+            target_pose=specs.Array((7,), np.float32, name="target_pose"),
+        )
+
+    def before_step(self, action, physics):
+        dp, dq, close = process_action(action, self._max_translation, self._max_rotation)
+        self.target_pos = np.clip(self.target_pos + dp, self._region_low, self._region_high)
+        q = geo.quat_mul(self.target_quat, dq)
+        self.target_quat = q / np.linalg.norm(q)
+        physics.set_target(self.target_pos, self.target_quat)
+        physics.command_gripper(close)
+
+    def get_observation(self, physics):
+        return collections.OrderedDict(
+            observation=self.layout.pack(self.observation_fields(physics)),
+            success=np.array([self.success]),
+            target_pose=np.concatenate([self.target_pos, self.target_quat]).astype(np.float32),
+        )
+
+    def get_termination(self, physics):
+        if self.success or self.failure:
+            return 0.0
+        return None
+
+    # ---- shared pieces -------------------------------------------------------------
+    def start_episode(self, physics, ee_pos, quat, opening: float) -> None:
+        self.success, self.failure = False, ""
+        physics.set_gripper_pose(ee_pos, quat, opening)
+        self.target_pos = np.array(ee_pos, np.float64)
+        self.target_quat = np.array(quat, np.float64)
+
+    def sample_gripper_position(self) -> np.ndarray:
+        w = self.cfg.env.world
+        return self.random.uniform(w.gripper_low, w.gripper_high)
+
+    def out_of_region(self, physics) -> bool:
+        margin = float(self.cfg.env.world.region_margin)
+        ee = physics.ee_pos()
+        obj, _ = physics.object_pose()
+        return bool(
+            np.any(ee < self._region_low - margin) or np.any(ee > self._region_high + margin)
+            or np.any(obj[:2] < self._region_low[:2] - margin)
+            or np.any(obj[:2] > self._region_high[:2] + margin)
+            or obj[2] < -0.05
+        )
+
+    def gripper_fields(self, physics, grasped: bool) -> dict:
+        lin, ang = physics.gripper_velocity()
+        return dict(
+            ee_pos=physics.ee_pos(), gripper_quat=geo.canonical(physics.gripper_quat()),
+            gripper_linvel=lin, gripper_angvel=ang, grasped=[float(grasped)],
+        )
+
+    def object_fields(self, physics) -> dict:
+        _, quat = physics.object_pose()
+        lin, ang = physics.object_velocity()
+        return dict(object_quat=geo.canonical(quat), object_linvel=lin, object_angvel=ang)
+
+    def observation_fields(self, physics) -> dict:
+        raise NotImplementedError

@@ -1,0 +1,92 @@
+"""Grasp-and-lift (paper §4.5): reach a cylinder, grasp it top or side as told, lift it.
+
+Rewards: R_grasp once when a grasp of the requested type starts; R_lift when the object is
+``lift_height`` above its start while still grasped (success, terminal). Failures end the
+episode with no reward: release after a grasp, gripper-table collision, leaving the region.
+A grasp of the wrong type (approach axis not within the tilt limit of the type) is not a
+grasp: it earns nothing and cannot succeed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vdemo.config import GRASP_TYPES
+from vdemo.envs import geometry as geo
+from vdemo.envs.base_task import GripperTask
+from vdemo.envs.observations import GRASP_LAYOUT
+from vdemo.robots.floating_gripper import FINGER_TRAVEL
+
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+class GraspTask(GripperTask):
+    layout = GRASP_LAYOUT
+
+    def __init__(self, cfg, random=None):
+        super().__init__(cfg, random=random)
+        self.grasp_type = "top"
+        self.start_height = 0.0
+        self.g_signal = False
+        self.grasped = False  # a grasp of the requested type has happened
+        self._lost = 0
+        self._reward = 0.0
+
+    def initialize_episode(self, physics):
+        w, stage = self.cfg.env.world, self.cfg.stage
+        types = list(self.cfg.task.grasp_types)
+        self.grasp_type = types[self.random.randint(len(types))]
+        radius = self.random.uniform(*w.object_diameter) / 2
+        height = self.random.uniform(*stage.object_height)
+        physics.set_object(radius, height, self.random.uniform(*w.object_mass))
+        xy = self.random.uniform(w.object_low, w.object_high)
+        yaw = self.random.uniform(-np.pi, np.pi)
+        physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
+        self.start_episode(physics, self.sample_gripper_position(), [1, 0, 0, 0], FINGER_TRAVEL)
+        self.start_height = height / 2
+        self.g_signal = self.grasped = False
+        self._lost = 0
+        self._reward = 0.0
+
+    def type_matches(self, physics) -> bool:
+        tilt = np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN))
+        if self.grasp_type == "top":
+            return tilt <= self.cfg.task.top_max_tilt_deg
+        return abs(tilt - 90.0) <= self.cfg.task.side_max_tilt_deg
+
+    def after_step(self, physics):
+        t, sig = self.cfg.task, self.cfg.env.grasp_signal
+        contacts = physics.contact_summary()
+        self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
+        valid = self.g_signal and self.type_matches(physics)
+        self._reward = 0.0
+        if valid and not self.grasped:
+            self.grasped = True
+            self._reward += t.reward_grasp
+        self._lost = 0 if valid else self._lost + 1
+        lifted = physics.object_pose()[0][2] - self.start_height >= t.lift_height
+        if valid and lifted:
+            self.success = True
+            self._reward += t.reward_lift
+        elif self.grasped and self._lost >= sig.release_patience:
+            self.failure = "released"
+        elif contacts["gripper_table"]:
+            self.failure = "collision"
+        elif self.out_of_region(physics):
+            self.failure = "out_of_region"
+        if self.failure:
+            self._reward = 0.0
+
+    def get_reward(self, physics):
+        return self._reward
+
+    def observation_fields(self, physics):
+        ee = physics.ee_pos()
+        pos, _ = physics.object_pose()
+        fields = dict(
+            corners_rel_ee=physics.object_corners() - ee, object_pos=pos,
+            grasp_type=np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(self.grasp_type)],
+        )
+        fields.update(self.object_fields(physics))
+        fields.update(self.gripper_fields(physics, self.g_signal))
+        return fields

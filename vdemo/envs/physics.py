@@ -1,0 +1,176 @@
+"""dm_control ``Physics`` for the training world, with named accessors (suite style).
+
+Object resizing: the pitfall list warns that changing a geom's size does not update mass
+and inertia. ``set_object`` writes size, mass, principal inertia, bounding radius and AABB
+of the cylinder analytically and recomputes the derived constants with ``mj_setConst``;
+a test compares the result with a freshly compiled model.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from dm_control.mujoco import Physics
+
+from vdemo.envs import geometry as geo
+from vdemo.envs.scene import OBJECT, OBJECT_GEOM, TABLE_GEOM, ZONE
+from vdemo.robots.floating_gripper import FINGER_TRAVEL, NAMES, PAD_CENTER_Z
+
+
+class TrainingPhysics(Physics):
+    def _ids(self):
+        # cached lookups; MjModel ids never change for a compiled model
+        if not hasattr(self, "_id_cache"):
+            m = self.model.ptr
+            body = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n)  # noqa: E731
+            geom = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n)  # noqa: E731
+            jnt = lambda n: m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]  # noqa: E731
+            gripper_body = body(NAMES.base)
+            gripper_geoms = {
+                g for g in range(m.ngeom)
+                if m.geom_bodyid[g] == gripper_body or m.body_parentid[m.geom_bodyid[g]] == gripper_body
+            }
+            self._id_cache = dict(
+                obj_body=body(OBJECT), obj_geom=geom(OBJECT_GEOM), table=geom(TABLE_GEOM),
+                base=gripper_body, target_mocap=m.body_mocapid[body(NAMES.target)],
+                zone_mocap=m.body_mocapid[body(ZONE)],
+                left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad),
+                gripper_geoms=frozenset(gripper_geoms),
+                base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),
+                fingers_qpos=(jnt(NAMES.left_joint), jnt(NAMES.right_joint)),
+                actuators=tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in NAMES.actuators),
+            )
+        return self._id_cache
+
+    # ---- object -------------------------------------------------------------------
+    def set_object(self, radius: float, height: float, mass: float) -> None:
+        m, ids = self.model.ptr, self._ids()
+        g, b = ids["obj_geom"], ids["obj_body"]
+        m.geom_size[g] = [radius, height / 2, 0.0]
+        m.geom_rbound[g] = np.hypot(radius, height / 2)
+        m.geom_aabb[g] = [0, 0, 0, radius, radius, height / 2]
+        m.body_mass[b] = mass
+        ixx = mass * (3 * radius**2 + height**2) / 12.0
+        m.body_inertia[b] = [ixx, ixx, mass * radius**2 / 2.0]
+        mujoco.mj_setConst(m, self.data.ptr)
+
+    def object_size(self) -> tuple[float, float]:
+        r, half_h, _ = self.model.ptr.geom_size[self._ids()["obj_geom"]]
+        return float(r), float(2 * half_h)
+
+    def object_half_extents(self) -> np.ndarray:
+        r, h = self.object_size()
+        return np.array([r, r, h / 2])
+
+    def object_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        b = self._ids()["obj_body"]
+        return self.data.ptr.xpos[b].copy(), self.data.ptr.xquat[b].copy()
+
+    def object_corners(self) -> np.ndarray:
+        pos, quat = self.object_pose()
+        return geo.box_corners(pos, quat, self.object_half_extents())
+
+    def object_axis(self) -> np.ndarray:
+        return geo.quat_to_mat(self.object_pose()[1])[:, 2]
+
+    def set_object_pose(self, pos, quat) -> None:
+        a = self._ids()["obj_qpos"]
+        self.data.ptr.qpos[a:a + 3] = pos
+        self.data.ptr.qpos[a + 3:a + 7] = quat
+
+    def body_velocity(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """(linear, angular) velocity in world axes at the body frame origin."""
+        res = np.zeros(6)
+        mujoco.mj_objectVelocity(self.model.ptr, self.data.ptr, mujoco.mjtObj.mjOBJ_BODY, body, res, 0)
+        return res[3:], res[:3]
+
+    def object_velocity(self):
+        return self.body_velocity(self._ids()["obj_body"])
+
+    # ---- gripper ------------------------------------------------------------------
+    def ee_pos(self) -> np.ndarray:
+        """End-effector point: midpoint between the two finger pads."""
+        ids, d = self._ids(), self.data.ptr
+        return 0.5 * (d.geom_xpos[ids["left_pad"]] + d.geom_xpos[ids["right_pad"]])
+
+    def gripper_quat(self) -> np.ndarray:
+        return self.data.ptr.xquat[self._ids()["base"]].copy()
+
+    def gripper_velocity(self):
+        return self.body_velocity(self._ids()["base"])
+
+    def approach_axis(self) -> np.ndarray:
+        """Direction the fingers point along (local -z of the gripper base)."""
+        return -geo.quat_to_mat(self.gripper_quat())[:, 2]
+
+    def finger_opening(self) -> float:
+        left, right = self._ids()["fingers_qpos"]
+        return float(0.5 * (self.data.ptr.qpos[left] + self.data.ptr.qpos[right]))
+
+    def set_gripper_pose(self, ee_pos, quat, opening: float) -> None:
+        """Teleport base, fingers, mocap target and servo state to a consistent pose."""
+        ids, d = self._ids(), self.data.ptr
+        quat = np.asarray(quat, np.float64)
+        base_pos = np.asarray(ee_pos) - geo.quat_to_mat(quat) @ np.array([0, 0, PAD_CENTER_Z])
+        a = ids["base_qpos"]
+        d.qpos[a:a + 3] = base_pos
+        d.qpos[a + 3:a + 7] = quat
+        for q in ids["fingers_qpos"]:
+            d.qpos[q] = opening
+        for act in ids["actuators"]:
+            d.act[act] = opening
+            d.ctrl[act] = opening
+        self.set_target(ee_pos, quat)
+
+    def set_target(self, ee_pos, quat) -> None:
+        m = self._ids()["target_mocap"]
+        self.data.ptr.mocap_pos[m] = ee_pos
+        self.data.ptr.mocap_quat[m] = quat
+
+    def command_gripper(self, close: bool) -> None:
+        for act in self._ids()["actuators"]:
+            self.data.ptr.ctrl[act] = 0.0 if close else FINGER_TRAVEL
+
+    def is_closing(self) -> bool:
+        return bool(self.data.ptr.ctrl[self._ids()["actuators"][0]] < 0.5 * FINGER_TRAVEL)
+
+    # ---- contacts -----------------------------------------------------------------
+    def contact_summary(self) -> dict:
+        """Pad-object normal forces and gripper/object contacts with the table."""
+        ids, m, d = self._ids(), self.model.ptr, self.data.ptr
+        force = np.zeros(6)
+        left = right = 0.0
+        gripper_table = object_table = False
+        obj, table, grip = ids["obj_geom"], ids["table"], ids["gripper_geoms"]
+        for i in range(d.ncon):
+            c = d.contact[i]
+            pair = (c.geom1, c.geom2)
+            if table in pair:
+                other = pair[0] if pair[1] == table else pair[1]
+                gripper_table |= other in grip
+                object_table |= other == obj
+                continue
+            if obj not in pair:
+                continue
+            other = pair[0] if pair[1] == obj else pair[1]
+            if other in (ids["left_pad"], ids["right_pad"]):
+                mujoco.mj_contactForce(m, d, i, force)
+                if other == ids["left_pad"]:
+                    left += abs(force[0])
+                else:
+                    right += abs(force[0])
+        return dict(left_force=left, right_force=right,
+                    gripper_table=gripper_table, object_table=object_table)
+
+    def grasp_signal(self, summary: dict, force_threshold: float) -> bool:
+        """G: closing, both pads touch the object, summed normal force over threshold."""
+        both = summary["left_force"] > 0.0 and summary["right_force"] > 0.0
+        total = summary["left_force"] + summary["right_force"]
+        return self.is_closing() and both and total > force_threshold
+
+    # ---- place zone ---------------------------------------------------------------
+    def set_zone(self, pos) -> None:
+        self.data.ptr.mocap_pos[self._ids()["zone_mocap"]] = pos
+
+    def zone_pos(self) -> np.ndarray:
+        return self.data.ptr.mocap_pos[self._ids()["zone_mocap"]].copy()

@@ -1,0 +1,125 @@
+"""Place (paper §4.6): carry a held cylinder to a target zone and hold it there upright.
+
+Start: a record from the grasp end-state dataset fixes object size, object pose in the
+gripper, gripper orientation and opening; the gripper position is re-sampled in the spawn
+region. The zone is a point ``zone_distance`` from the object's start base centre, above the
+table, inside the object area; it is visual only. Each step in which the object's base centre
+is within ``zone_radius`` horizontally and ``zone_tolerance`` vertically of the zone while the
+object's axis is within ``upright_max_deg`` of vertical earns R_place; ``n_place`` such steps
+in a row succeed. Failures: release, gripper-table collision, the object touching the
+table outside the zone, losing the placement once started, leaving the region.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from vdemo.envs import geometry as geo
+from vdemo.envs.base_task import GripperTask
+from vdemo.envs.grasp_states import load_grasp_states
+from vdemo.envs.observations import PLACE_LAYOUT
+from vdemo.robots.floating_gripper import PAD_CENTER_Z
+
+UP = np.array([0.0, 0.0, 1.0])
+SETTLE_STEPS = 20  # physics steps for the held object to settle into the pads
+
+
+class PlaceTask(GripperTask):
+    layout = PLACE_LAYOUT
+
+    def __init__(self, cfg, random=None, grasp_states=None):
+        super().__init__(cfg, random=random)
+        self.states = grasp_states if grasp_states is not None else load_grasp_states(cfg.task.grasp_states)
+        self.g_signal = True
+        self.placed_steps = 0
+        self._lost = 0
+        self._reward = 0.0
+
+    def _sample_zone(self, base_center: np.ndarray) -> np.ndarray:
+        t, w = self.cfg.task, self.cfg.env.world
+        lo, hi = np.array(w.object_low), np.array(w.object_high)
+        for _ in range(1000):
+            u = self.random.normal(size=3)
+            u /= np.linalg.norm(u)
+            zone = base_center + t.zone_distance * u
+            if 0.0 <= zone[2] <= t.zone_max_height and np.all(zone[:2] >= lo) and np.all(zone[:2] <= hi):
+                return zone
+        raise RuntimeError("could not place a target zone in the object area; check task.zone_*")
+
+    def initialize_episode(self, physics):
+        rec = self.states[int(self.random.randint(self.states.batch_size[0]))]
+        rec = {k: rec[k].numpy() for k in rec.keys() if k not in ("source", "format_version")}
+        physics.set_object(float(rec["object_radius"]), float(rec["object_height"]), float(rec["object_mass"]))
+        quat = rec["gripper_quat"] / np.linalg.norm(rec["gripper_quat"])
+        rot = geo.quat_to_mat(quat)
+        obj_rel = rec["object_pos_in_gripper"]
+        # keep the whole object above the table: raise the spawn point if needed
+        ee = self.sample_gripper_position()
+        for _ in range(2):
+            base = ee - rot @ np.array([0, 0, PAD_CENTER_Z])
+            obj_pos = base + rot @ obj_rel
+            obj_quat = geo.quat_mul(quat, rec["object_quat_in_gripper"])
+            lowest = physics_lowest(obj_pos, obj_quat, rec)
+            if lowest < 0.02:
+                ee = ee + np.array([0, 0, 0.02 - lowest])
+        self.start_episode(physics, ee, quat, float(rec["finger_opening"]))
+        physics.set_object_pose(obj_pos, obj_quat)
+        physics.command_gripper(True)
+        for _ in range(SETTLE_STEPS):
+            mujoco.mj_step(physics.model.ptr, physics.data.ptr)
+        physics.set_zone(self._sample_zone(self.base_center(physics)))
+        self.g_signal, self.placed_steps, self._lost, self._reward = True, 0, 0, 0.0
+
+    @staticmethod
+    def base_center(physics) -> np.ndarray:
+        corners = physics.object_corners()
+        return corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
+
+    def in_zone(self, physics) -> bool:
+        t = self.cfg.task
+        d = self.base_center(physics) - physics.zone_pos()
+        upright = np.rad2deg(geo.tilt_from(physics.object_axis(), UP)) <= t.upright_max_deg
+        return bool(np.linalg.norm(d[:2]) <= t.zone_radius and abs(d[2]) <= t.zone_tolerance and upright)
+
+    def after_step(self, physics):
+        t, sig = self.cfg.task, self.cfg.env.grasp_signal
+        contacts = physics.contact_summary()
+        self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
+        self._lost = 0 if self.g_signal else self._lost + 1
+        placed = self.in_zone(physics)
+        self._reward = t.reward_place if placed else 0.0
+        if placed:
+            self.placed_steps += 1
+            self.success = self.placed_steps >= t.n_place
+        elif self.placed_steps > 0:
+            self.failure = "lost_placement"
+        if self.success:
+            return
+        if self._lost >= sig.release_patience:
+            self.failure = "released"
+        elif contacts["gripper_table"]:
+            self.failure = "collision"
+        elif contacts["object_table"] and not placed:
+            self.failure = "object_hit_table"
+        elif self.out_of_region(physics):
+            self.failure = "out_of_region"
+        if self.failure:
+            self._reward = 0.0
+
+    def get_reward(self, physics):
+        return self._reward
+
+    def observation_fields(self, physics):
+        corners = physics.object_corners()
+        zone = physics.zone_pos()
+        lowest = corners[np.argsort(corners[:, 2])[:4]]
+        fields = dict(corners=corners, base_to_zone=(zone - lowest).mean(axis=0), zone_pos=zone)
+        fields.update(self.object_fields(physics))
+        fields.update(self.gripper_fields(physics, self.g_signal))
+        return fields
+
+
+def physics_lowest(obj_pos, obj_quat, rec) -> float:
+    r, h = float(rec["object_radius"]), float(rec["object_height"])
+    return float(geo.box_corners(obj_pos, obj_quat, np.array([r, r, h / 2]))[:, 2].min())
