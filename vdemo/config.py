@@ -19,6 +19,12 @@ TASKS = ("grasp", "place")
 GRASP_TYPES = ("top", "side")
 
 
+def repo_path(path: str | Path) -> Path:
+    """A config path: absolute as given, relative ones against the repository root."""
+    path = Path(path)
+    return path if path.is_absolute() else CONF_DIR.parent / path
+
+
 class ConfigError(ValueError):
     """A configuration value is out of range or names something that does not exist."""
 

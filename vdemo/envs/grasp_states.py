@@ -9,6 +9,7 @@ policy) writes through ``save_grasp_states``; ``load_grasp_states`` checks every
 
 from __future__ import annotations
 
+import json
 import shutil
 import uuid
 from pathlib import Path
@@ -20,6 +21,7 @@ from tensordict import TensorDict
 from vdemo.envs import geometry as geo
 
 FORMAT_VERSION = 1
+INFO = "info.json"
 FIELDS = {
     "object_radius": (),
     "object_height": (),
@@ -61,11 +63,11 @@ def save_grasp_states(path: str | Path, records: list[dict], source: str) -> Pat
         {k: torch.as_tensor(np.array([r[k] for r in records]), dtype=torch.float64) for k in FIELDS},
         batch_size=[len(records)],
     )
-    td.set_non_tensor("source", source)
-    td.set_non_tensor("format_version", FORMAT_VERSION)
     tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
     tmp.parent.mkdir(parents=True, exist_ok=True)
     td.memmap(tmp)
+    info = {"format_version": FORMAT_VERSION, "source": source, "count": len(records)}
+    (tmp / INFO).write_text(json.dumps(info, indent=1))
     if path.exists():
         shutil.rmtree(path)
     tmp.rename(path)
@@ -80,15 +82,15 @@ def load_grasp_states(path: str | Path) -> TensorDict:
             "`python scripts/make_grasp_states.py` (or from a trained grasp policy)"
         )
     try:
+        info = json.loads((path / INFO).read_text())
         td = TensorDict.load_memmap(path)
     except Exception as err:  # noqa: BLE001 - any read failure means a corrupt folder
         raise GraspStatesError(f"grasp-states dataset {path} cannot be read: {err}") from err
-    version = td.get("format_version", None) if "format_version" in td.keys() else None
-    if version != FORMAT_VERSION:
-        raise GraspStatesError(f"{path}: format_version {version!r}, expected {FORMAT_VERSION}")
+    if info.get("format_version") != FORMAT_VERSION:
+        raise GraspStatesError(f"{path}: format_version {info.get('format_version')!r}, expected {FORMAT_VERSION}")
     n = td.batch_size[0] if td.batch_dims else 0
-    if n == 0:
-        raise GraspStatesError(f"{path}: dataset is empty")
+    if n == 0 or n != info.get("count"):
+        raise GraspStatesError(f"{path}: {n} records, but {INFO} says {info.get('count')}")
     for key, shape in FIELDS.items():
         if key not in td.keys():
             raise GraspStatesError(f"{path}: field {key!r} is missing")

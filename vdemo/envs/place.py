@@ -15,6 +15,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from vdemo.config import repo_path
 from vdemo.envs import geometry as geo
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.grasp_states import load_grasp_states
@@ -30,7 +31,7 @@ class PlaceTask(GripperTask):
 
     def __init__(self, cfg, random=None, grasp_states=None):
         super().__init__(cfg, random=random)
-        self.states = grasp_states if grasp_states is not None else load_grasp_states(cfg.task.grasp_states)
+        self.states = grasp_states if grasp_states is not None else load_grasp_states(repo_path(cfg.task.grasp_states))
         self.g_signal = True
         self.placed_steps = 0
         self._lost = 0
@@ -49,7 +50,7 @@ class PlaceTask(GripperTask):
 
     def initialize_episode(self, physics):
         rec = self.states[int(self.random.randint(self.states.batch_size[0]))]
-        rec = {k: rec[k].numpy() for k in rec.keys() if k not in ("source", "format_version")}
+        rec = {k: v.numpy() for k, v in rec.items()}
         physics.set_object(float(rec["object_radius"]), float(rec["object_height"]), float(rec["object_mass"]))
         quat = rec["gripper_quat"] / np.linalg.norm(rec["gripper_quat"])
         rot = geo.quat_to_mat(quat)

@@ -73,7 +73,8 @@ def add_floating_gripper(
         finger = base.add_body(name=f"{side}_finger_body", gravcomp=1)
         finger.add_joint(
             name=f"{side}_finger", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[sign, 0, 0],
-            range=[0.0, FINGER_TRAVEL], damping=20.0, armature=0.01,
+            range=[0.0, FINGER_TRAVEL], damping=20.0,
+            armature=0.1,  # reflected drive inertia; 0.01 lets a held object rattle at dt 5 ms
         )
         finger.add_geom(
             name=f"{side}_link", type=mujoco.mjtGeom.mjGEOM_BOX, size=LINK_HALF,
