@@ -13,6 +13,7 @@ import collections
 import numpy as np
 from dm_control.suite import base
 from dm_env import specs
+from omegaconf import OmegaConf
 
 from vdemo.envs import geometry as geo
 from vdemo.envs.observations import Layout
@@ -25,7 +26,9 @@ def process_action(action: np.ndarray, max_translation: float, max_rotation: flo
     action = np.asarray(action, np.float64).reshape(-1)
     if action.size != ACTION_SIZE:
         raise ValueError(f"action has {action.size} numbers, expected {ACTION_SIZE}")
-    dp = geo.clip_norm(np.nan_to_num(action[:3]), max_translation)
+    if not np.isfinite(action).all():
+        raise ValueError(f"action has non-finite values: {action}")
+    dp = geo.clip_norm(action[:3], max_translation)
     dq = geo.clip_rotation(action[3:7], max_rotation)
     return dp, dq, bool(action[7] >= 0.5)
 
@@ -35,7 +38,8 @@ class GripperTask(base.Task):
 
     def __init__(self, cfg, random=None):
         super().__init__(random=random)
-        self.cfg = cfg
+        # plain dataclasses: OmegaConf attribute access costs ~10 us, too slow per step
+        self.cfg = OmegaConf.to_object(cfg) if OmegaConf.is_config(cfg) else cfg
         w = cfg.env.world
         self._region_low = np.array(w.region_low, np.float64)
         self._region_high = np.array(w.region_high, np.float64)
@@ -92,14 +96,16 @@ class GripperTask(base.Task):
         return self.random.uniform(w.gripper_low, w.gripper_high)
 
     def out_of_region(self, physics) -> bool:
-        margin = float(self.cfg.env.world.region_margin)
-        ee = physics.ee_pos()
-        obj, _ = physics.object_pose()
-        return bool(
-            np.any(ee < self._region_low - margin) or np.any(ee > self._region_high + margin)
-            or np.any(obj[:2] < self._region_low[:2] - margin)
-            or np.any(obj[:2] > self._region_high[:2] + margin)
-            or obj[2] < -0.05
+        """End effector outside the region (plus margin), or the object off the table."""
+        margin = self.cfg.env.world.region_margin
+        lo, hi = self._region_low.tolist(), self._region_high.tolist()
+        ee = physics.ee_pos().tolist()
+        ox, oy, oz = physics.object_pose()[0].tolist()
+        return (
+            any(e < a - margin or e > b + margin for e, a, b in zip(ee, lo, hi))
+            or not (lo[0] - margin <= ox <= hi[0] + margin)
+            or not (lo[1] - margin <= oy <= hi[1] + margin)
+            or oz < -0.05
         )
 
     def gripper_fields(self, physics, grasped: bool) -> dict:

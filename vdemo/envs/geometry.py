@@ -5,6 +5,8 @@ Quaternions are (w, x, y, z), MuJoCo's convention; products use MuJoCo's own rou
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -46,25 +48,33 @@ def axis_angle_quat(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * axis])
 
 
+# The two clips run every decision: scalar math on Python floats beats numpy on 3-4 numbers.
 def clip_norm(v: np.ndarray, max_norm: float) -> np.ndarray:
-    n = float(np.linalg.norm(v))
-    return v * (max_norm / n) if n > max_norm else v
+    x, y, z = (float(c) for c in v)
+    n = math.sqrt(x * x + y * y + z * z)
+    if n <= max_norm:
+        return np.array([x, y, z])
+    s = max_norm / n
+    return np.array([x * s, y * s, z * s])
 
 
 def clip_rotation(dq: np.ndarray, max_angle: float) -> np.ndarray:
     """Normalise ``dq`` and shorten its rotation to at most ``max_angle`` radians.
 
-    A zero (or non-finite) quaternion means "no rotation".
+    A zero quaternion means "no rotation".
     """
-    dq = np.asarray(dq, np.float64)
-    n = float(np.linalg.norm(dq))
-    if not np.isfinite(n) or n < 1e-9:
+    w, x, y, z = (float(c) for c in dq)
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    if n < 1e-9:
         return np.array([1.0, 0.0, 0.0, 0.0])
-    dq = canonical(dq / n)
-    angle = quat_angle(dq)
-    if angle <= max_angle:
-        return dq
-    return axis_angle_quat(dq[1:], max_angle)
+    if w < 0:
+        n = -n
+    w, x, y, z = w / n, x / n, y / n, z / n
+    v = math.sqrt(x * x + y * y + z * z)
+    if 2.0 * math.atan2(v, w) <= max_angle:
+        return np.array([w, x, y, z])
+    s = math.sin(max_angle / 2) / v
+    return np.array([math.cos(max_angle / 2), x * s, y * s, z * s])
 
 
 def box_corners(pos: np.ndarray, quat: np.ndarray, half_extents: np.ndarray) -> np.ndarray:

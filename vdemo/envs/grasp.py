@@ -18,6 +18,7 @@ from vdemo.envs.observations import GRASP_LAYOUT
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
+ONE_HOT = {t: np.eye(len(GRASP_TYPES))[i] for i, t in enumerate(GRASP_TYPES)}
 
 
 class GraspTask(GripperTask):
@@ -84,8 +85,8 @@ class GraspTask(GripperTask):
         ee = physics.ee_pos()
         pos, _ = physics.object_pose()
         fields = dict(
-            corners_rel_ee=physics.object_corners() - ee, object_pos=pos,
-            grasp_type=np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(self.grasp_type)],
+            corners_rel_ee=(physics.object_corners() - ee).reshape(-1), object_pos=pos,
+            grasp_type=ONE_HOT[self.grasp_type],
         )
         fields.update(self.object_fields(physics))
         fields.update(self.gripper_fields(physics, self.g_signal))

@@ -10,10 +10,8 @@ TorchRL's.
 from __future__ import annotations
 
 import numpy as np
-import torch
 from dm_control.mujoco import wrapper
 from dm_control.rl import control
-from torchrl.data import Binary, Bounded, Composite
 from torchrl.envs import DMControlWrapper, ParallelEnv, SerialEnv, TransformedEnv, VecNormV2
 
 from vdemo.config import ConfigError, validate
@@ -21,6 +19,7 @@ from vdemo.envs.grasp import GraspTask
 from vdemo.envs.physics import TrainingPhysics
 from vdemo.envs.place import PlaceTask
 from vdemo.envs.scene import build_training_scene
+from vdemo.envs.vec_env import VdemoVecEnv, make_specs
 
 TASKS = {"grasp": GraspTask, "place": PlaceTask}
 
@@ -65,13 +64,9 @@ def make_dm_env(cfg, *, grasp_states=None, seed: int | None = None) -> control.E
 
 class VdemoEnv(DMControlWrapper):
     def _make_specs(self, env) -> None:
-        super()._make_specs(env)
-        move = Bounded(-1.0, 1.0, shape=(*self.batch_size, 7), dtype=torch.float32, device=self.device)
-        grip = Binary(n=1, shape=(*self.batch_size, 1), dtype=torch.float32, device=self.device)
-        self.full_action_spec = Composite(
-            action=Composite(move=move, grip=grip, shape=self.batch_size), shape=self.batch_size,
-            device=self.device,
-        )
+        obs, action, reward, done = make_specs(self._env.task.layout.size, tuple(self.batch_size))
+        self.observation_spec, self.full_action_spec = obs, action
+        self.reward_spec, self.full_done_spec = reward, done
 
     def read_action(self, action):
         # GymLikeEnv hands multi-key actions over as a nested dict of tensors
@@ -101,18 +96,27 @@ def make_env(cfg, *, normalize: bool = False, grasp_states=None, seed: int | Non
     return env
 
 
-def make_batched_env(cfg, num_envs: int, *, parallel: bool = True, workers: int = 2, grasp_states=None):
-    """``num_envs`` environments: ``workers`` processes each stepping a ``SerialEnv`` share,
-    so inter-process traffic is paid once per worker, not once per environment."""
-    if num_envs < 1:
-        raise ConfigError(f"num_envs={num_envs} must be >= 1")
+def make_batched_env(cfg, num_envs: int, *, workers: int = 2, backend: str = "vec", grasp_states=None):
+    """``num_envs`` environments over ``workers`` processes (``ParallelEnv``; one process
+    when ``workers=1``). For training throughput prefer one ``VdemoVecEnv`` per collector
+    process (``MultiSyncCollector``): ParallelEnv ships every step across processes.
 
-    def one():
-        return VdemoEnv(make_dm_env(cfg, grasp_states=grasp_states))
-
-    if not parallel or workers <= 1:
-        return SerialEnv(num_envs, one)
+    ``backend="vec"`` steps each process's share as one ``VdemoVecEnv`` (fast);
+    ``backend="serial"`` uses TorchRL's ``SerialEnv`` of single envs (reference)."""
+    if num_envs < 1 or workers < 1:
+        raise ConfigError(f"num_envs={num_envs} and workers={workers} must be >= 1")
     if num_envs % workers:
         raise ConfigError(f"num_envs={num_envs} must be a multiple of workers={workers}")
+    if backend not in ("vec", "serial"):
+        raise ConfigError(f"backend={backend!r}: choose 'vec' or 'serial'")
     per_worker = num_envs // workers
-    return ParallelEnv(workers, lambda: SerialEnv(per_worker, one), mp_start_method="fork")
+
+    def share():
+        if backend == "serial":
+            return SerialEnv(per_worker, lambda: VdemoEnv(make_dm_env(cfg, grasp_states=grasp_states)))
+        envs = [make_dm_env(cfg, grasp_states=grasp_states) for _ in range(per_worker)]
+        return VdemoVecEnv(envs, envs[0].task.layout.size)
+
+    if workers == 1:
+        return share()
+    return ParallelEnv(workers, share, mp_start_method="fork")

@@ -34,17 +34,20 @@ class Layout:
         raise KeyError(f"observation layout {self.name!r} has no field {field!r}")
 
     def pack(self, values: dict[str, np.ndarray]) -> np.ndarray:
-        missing = set(self.names) - set(values)
-        extra = set(values) - set(self.names)
-        if missing or extra:
+        """One float32 vector from named fields; every field present, each of its size."""
+        if len(values) != len(self.fields) or not all(k in values for k in self.names):
+            missing = set(self.names) - set(values)
+            extra = set(values) - set(self.names)
             raise KeyError(f"layout {self.name!r}: missing {sorted(missing)}, unknown {sorted(extra)}")
-        parts = []
+        out = np.empty(self.size, np.float32)
+        start = 0
         for k, n in self.fields:
-            v = np.asarray(values[k], dtype=np.float32).reshape(-1)
-            if v.size != n:
-                raise ValueError(f"layout {self.name!r}: field {k!r} has {v.size} numbers, expected {n}")
-            parts.append(v)
-        return np.concatenate(parts)
+            v = values[k]
+            if len(v) != n:  # fields are flat sequences; a 2-D array fails here too
+                raise ValueError(f"layout {self.name!r}: field {k!r} has {len(v)} entries, expected {n}")
+            out[start:start + n] = v
+            start += n
+        return out
 
     def unpack(self, obs) -> dict:
         """Named views of an observation (numpy array or torch tensor, any batch shape)."""

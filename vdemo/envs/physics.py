@@ -35,7 +35,7 @@ class TrainingPhysics(Physics):
                 base=gripper_body, target_mocap=m.body_mocapid[body(NAMES.target)],
                 zone_mocap=m.body_mocapid[body(ZONE)],
                 left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad),
-                gripper_geoms=frozenset(gripper_geoms),
+                gripper_geom_set=frozenset(gripper_geoms),
                 base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),
                 fingers_qpos=(jnt(NAMES.left_joint), jnt(NAMES.right_joint)),
                 actuators=tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in NAMES.actuators),
@@ -67,11 +67,15 @@ class TrainingPhysics(Physics):
         return self.data.ptr.xpos[b].copy(), self.data.ptr.xquat[b].copy()
 
     def object_corners(self) -> np.ndarray:
-        pos, quat = self.object_pose()
-        return geo.box_corners(pos, quat, self.object_half_extents())
+        b = self._ids()["obj_body"]
+        rot = self.data.ptr.xmat[b].reshape(3, 3)
+        return self.data.ptr.xpos[b] + (geo.CORNER_SIGNS * self.object_half_extents()) @ rot.T
+
+    def flat_corners(self) -> np.ndarray:
+        return self.object_corners().reshape(-1)
 
     def object_axis(self) -> np.ndarray:
-        return geo.quat_to_mat(self.object_pose()[1])[:, 2]
+        return self.data.ptr.xmat[self._ids()["obj_body"]].reshape(3, 3)[:, 2].copy()
 
     def set_object_pose(self, pos, quat) -> None:
         a = self._ids()["obj_qpos"]
@@ -101,7 +105,7 @@ class TrainingPhysics(Physics):
 
     def approach_axis(self) -> np.ndarray:
         """Direction the fingers point along (local -z of the gripper base)."""
-        return -geo.quat_to_mat(self.gripper_quat())[:, 2]
+        return -self.data.ptr.xmat[self._ids()["base"]].reshape(3, 3)[:, 2]
 
     def finger_opening(self) -> float:
         left, right = self._ids()["fingers_qpos"]
@@ -136,29 +140,29 @@ class TrainingPhysics(Physics):
 
     # ---- contacts -----------------------------------------------------------------
     def contact_summary(self) -> dict:
-        """Pad-object normal forces and gripper/object contacts with the table."""
+        """Pad-object normal forces and gripper/object contacts with the table. Runs every
+        decision over a handful of contacts: a plain loop on Python ints is fastest."""
         ids, m, d = self._ids(), self.model.ptr, self.data.ptr
-        force = np.zeros(6)
         left = right = 0.0
         gripper_table = object_table = False
-        obj, table, grip = ids["obj_geom"], ids["table"], ids["gripper_geoms"]
-        for i in range(d.ncon):
-            c = d.contact[i]
-            pair = (c.geom1, c.geom2)
-            if table in pair:
-                other = pair[0] if pair[1] == table else pair[1]
-                gripper_table |= other in grip
-                object_table |= other == obj
-                continue
-            if obj not in pair:
-                continue
-            other = pair[0] if pair[1] == obj else pair[1]
-            if other in (ids["left_pad"], ids["right_pad"]):
-                mujoco.mj_contactForce(m, d, i, force)
-                if other == ids["left_pad"]:
-                    left += abs(force[0])
-                else:
-                    right += abs(force[0])
+        obj, table, grip = ids["obj_geom"], ids["table"], ids["gripper_geom_set"]
+        lpad, rpad = ids["left_pad"], ids["right_pad"]
+        force = None
+        for i, (a, b) in enumerate(zip(d.contact.geom1.tolist(), d.contact.geom2.tolist())):
+            if a == table or b == table:
+                other = b if a == table else a
+                gripper_table = gripper_table or other in grip
+                object_table = object_table or other == obj
+            elif a == obj or b == obj:
+                other = b if a == obj else a
+                if other == lpad or other == rpad:
+                    if force is None:
+                        force = np.zeros(6)
+                    mujoco.mj_contactForce(m, d, i, force)
+                    if other == lpad:
+                        left += abs(force[0])
+                    else:
+                        right += abs(force[0])
         return dict(left_force=left, right_force=right,
                     gripper_table=gripper_table, object_table=object_table)
 

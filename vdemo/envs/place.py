@@ -115,7 +115,7 @@ class PlaceTask(GripperTask):
         corners = physics.object_corners()
         zone = physics.zone_pos()
         lowest = corners[np.argsort(corners[:, 2])[:4]]
-        fields = dict(corners=corners, base_to_zone=(zone - lowest).mean(axis=0), zone_pos=zone)
+        fields = dict(corners=corners.reshape(-1), base_to_zone=(zone - lowest).mean(axis=0), zone_pos=zone)
         fields.update(self.object_fields(physics))
         fields.update(self.gripper_fields(physics, self.g_signal))
         return fields
