@@ -3,6 +3,7 @@ defaults:
   - vdemo_schema
   - task: grasp
   - stage: fixed_height
+  - env: default
   - _self_
 
 seed: 0

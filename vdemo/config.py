@@ -120,7 +120,7 @@ class RenderConfig:
 class VdemoConfig:
     task: TaskConfig = MISSING
     stage: StageConfig = MISSING
-    env: EnvConfig = field(default_factory=EnvConfig)
+    env: EnvConfig = MISSING
     render: RenderConfig = field(default_factory=RenderConfig)
     seed: int = 0
     num_envs: int = 1
@@ -131,6 +131,7 @@ def register_configs() -> None:
     cs.store(name="vdemo_schema", node=VdemoConfig)
     cs.store(group="task", name="task_schema", node=TaskConfig)
     cs.store(group="stage", name="stage_schema", node=StageConfig)
+    cs.store(group="env", name="env_schema", node=EnvConfig)
 
 
 def load_config(overrides: list[str] | None = None, config_name: str = "config") -> DictConfig:

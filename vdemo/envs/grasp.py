@@ -44,6 +44,7 @@ class GraspTask(GripperTask):
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
         self.start_episode(physics, self.sample_gripper_position(), [1, 0, 0, 0], FINGER_TRAVEL)
+        physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
         self.start_height = height / 2
         self.g_signal = self.grasped = False
         self._lost = 0

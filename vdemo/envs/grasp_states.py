@@ -9,6 +9,7 @@ policy) writes through ``save_grasp_states``; ``load_grasp_states`` checks every
 
 from __future__ import annotations
 
+import hashlib
 import json
 import shutil
 import uuid
@@ -66,7 +67,8 @@ def save_grasp_states(path: str | Path, records: list[dict], source: str) -> Pat
     tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
     tmp.parent.mkdir(parents=True, exist_ok=True)
     td.memmap(tmp)
-    info = {"format_version": FORMAT_VERSION, "source": source, "count": len(records)}
+    info = {"format_version": FORMAT_VERSION, "source": source, "count": len(records),
+            "sha256": {k: _digest(td[k]) for k in FIELDS}}
     (tmp / INFO).write_text(json.dumps(info, indent=1))
     if path.exists():
         shutil.rmtree(path)
@@ -96,6 +98,10 @@ def load_grasp_states(path: str | Path) -> TensorDict:
             raise GraspStatesError(f"{path}: field {key!r} is missing")
         if tuple(td[key].shape) != (n, *shape):
             raise GraspStatesError(f"{path}: field {key!r} has shape {tuple(td[key].shape)}, expected {(n, *shape)}")
-        if not torch.isfinite(td[key]).all():
-            raise GraspStatesError(f"{path}: field {key!r} has non-finite values")
+        if _digest(td[key]) != info.get("sha256", {}).get(key):
+            raise GraspStatesError(f"{path}: field {key!r} does not match its checksum (truncated or corrupt)")
     return td
+
+
+def _digest(t: torch.Tensor) -> str:
+    return hashlib.sha256(t.contiguous().numpy().tobytes()).hexdigest()

@@ -12,7 +12,15 @@ from __future__ import annotations
 import numpy as np
 from dm_control.mujoco import wrapper
 from dm_control.rl import control
-from torchrl.envs import DMControlWrapper, ParallelEnv, SerialEnv, TransformedEnv, VecNormV2
+from torchrl.envs import (
+    Compose,
+    DMControlWrapper,
+    ObservationNorm,
+    ParallelEnv,
+    SerialEnv,
+    TransformedEnv,
+    VecNormV2,
+)
 
 from vdemo.config import ConfigError, validate
 from vdemo.envs.grasp import GraspTask
@@ -96,9 +104,20 @@ def make_env(cfg, *, normalize: bool = False, grasp_states=None, seed: int | Non
     return env
 
 
+def frozen_observation_norm(env) -> ObservationNorm:
+    """The env's ``VecNormV2`` statistics as a frozen ``ObservationNorm``, to pass stored
+    demonstrations through exactly what the policy sees."""
+    transforms = env.transform if isinstance(env.transform, Compose) else [env.transform]
+    for t in transforms:
+        if isinstance(t, VecNormV2):
+            return t.to_observation_norm()
+    raise ValueError("env has no VecNormV2 transform; build it with make_env(cfg, normalize=True)")
+
+
 def make_batched_env(cfg, num_envs: int, *, workers: int = 2, backend: str = "vec", grasp_states=None):
     """``num_envs`` environments over ``workers`` processes (``ParallelEnv``; one process
-    when ``workers=1``). For training throughput prefer one ``VdemoVecEnv`` per collector
+    when ``workers=1``), batch shape (workers, num_envs // workers) or (num_envs,).
+    For training throughput prefer one ``VdemoVecEnv`` per collector
     process (``MultiSyncCollector``): ParallelEnv ships every step across processes.
 
     ``backend="vec"`` steps each process's share as one ``VdemoVecEnv`` (fast);

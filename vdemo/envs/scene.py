@@ -47,7 +47,7 @@ def build_training_scene(
         name=TABLE_GEOM, type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.45, 0.02],
         pos=[0, 0, -0.02], rgba=[0.55, 0.45, 0.35, 1], friction=[0.6, 0.005, 0.0001],
     )
-    world.add_camera(name=CAMERA, pos=[0.0, -0.85, 0.55], xyaxes=[1, 0, 0, 0, 0.55, 0.83])
+    world.add_camera(name=CAMERA, pos=[0.0, -1.0, 0.75], xyaxes=[1, 0, 0, 0, 0.509, 0.861])
 
     obj = world.add_body(name=OBJECT, pos=[0, 0, object_height / 2])
     obj.add_freejoint(name="object_free")

@@ -104,4 +104,5 @@ class VdemoVecEnv(EnvBase):
             return None
         for i, env in enumerate(self._envs):
             env.task._random = np.random.RandomState(seed + i)
+            env.reset()  # as DMControlWrapper does, so both envs give the same episodes
         return seed + len(self._envs)

@@ -1,0 +1,204 @@
+import numpy as np
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from vdemo.envs import geometry as geo
+from vdemo.envs.make import build_physics, make_batched_env, make_dm_env, make_env
+from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+from vdemo.envs.place import PlaceTask
+
+HOLD = np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32)
+
+
+def act(close: bool, dz: float = 0.0) -> np.ndarray:
+    a = HOLD.copy()
+    a[2], a[7] = dz, float(close)
+    return a
+
+
+@pytest.mark.parametrize("task", ["grasp", "place"])
+def test_specs_pass_torchrl_check(make_cfg, task):
+    env = make_env(make_cfg(f"task={task}"), seed=0)
+    check_env_specs(env)
+    size = {"grasp": 53, "place": 54}[task]
+    assert env.observation_spec["observation"].shape == (size,)
+    assert env.full_action_spec["action", "move"].shape == (7,)
+    assert env.full_action_spec["action", "grip"].shape == (1,)
+
+
+def test_vectorised_env_matches_single_env(make_cfg):
+    cfg = make_cfg()
+    vec = make_batched_env(cfg, 2, workers=1)
+    check_env_specs(vec)
+    vec.set_seed(3)
+    single = make_env(cfg, seed=3)
+    a = vec.reset()["observation"][0]
+    b = single.reset()["observation"]
+    assert torch.allclose(a, b)
+
+
+def test_parallel_env_runs(make_cfg):
+    env = make_batched_env(make_cfg(), 4, workers=2)
+    try:
+        env.set_seed(0)
+        td = env.rollout(5, break_when_any_done=False)
+        assert td["next", "observation"].shape == (2, 2, 5, 53)  # (workers, envs per worker, time)
+    finally:
+        env.close()
+
+
+def test_grasp_observation_semantics(make_cfg):
+    dm = make_dm_env(make_cfg(), seed=1)
+    obs = dm.reset().observation["observation"]
+    f = GRASP_LAYOUT.unpack(obs)
+    ph = dm.physics
+    assert obs.shape == (53,)
+    assert np.allclose(f["corners_rel_ee"].reshape(8, 3), ph.object_corners() - ph.ee_pos(), atol=1e-6)
+    assert np.allclose(f["ee_pos"], ph.ee_pos(), atol=1e-6)
+    assert np.allclose(f["object_pos"], ph.object_pose()[0], atol=1e-6)
+    assert f["grasped"][0] == 0.0
+    assert f["grasp_type"].sum() == 1.0
+    # the end effector is the midpoint between the pads, below the base along -z
+    assert np.allclose(f["gripper_quat"], [1, 0, 0, 0], atol=1e-6)
+
+
+def test_place_observation_semantics(make_cfg):
+    dm = make_dm_env(make_cfg("task=place"), seed=2)
+    f = PLACE_LAYOUT.unpack(dm.reset().observation["observation"])
+    corners = f["corners"].reshape(8, 3)
+    lowest = corners[np.argsort(corners[:, 2])[:4]]
+    assert np.allclose(f["base_to_zone"], (f["zone_pos"] - lowest).mean(axis=0), atol=1e-6)
+    assert f["grasped"][0] == 1.0  # starts holding the object
+    start = PlaceTask.base_center(dm.physics)
+    assert np.linalg.norm(f["zone_pos"] - start) == pytest.approx(0.2, abs=1e-5)  # float32 obs
+    assert f["zone_pos"][2] >= 0.0
+
+
+def _around_object(dm):
+    ph = dm.physics
+    pos, _ = ph.object_pose()
+    radius, height = ph.object_size()
+    ee = np.array([pos[0], pos[1], height - 0.015])
+    ph.set_gripper_pose(ee, [1, 0, 0, 0], 0.025)
+    dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array([1.0, 0, 0, 0])
+    return ph
+
+
+def test_grasp_signal_flips_on_object_not_on_air(make_cfg):
+    dm = make_dm_env(make_cfg("task.grasp_types=[top]"), seed=0)
+    dm.reset()
+    ph = _around_object(dm)
+    signals = [dm.step(act(True)).observation["observation"][GRASP_LAYOUT.slice("grasped")][0] for _ in range(10)]
+    assert signals[0] == 0.0 and signals[-1] == 1.0
+    # closing in the air never gives G
+    dm.reset()
+    air = [dm.step(act(True)).observation["observation"][GRASP_LAYOUT.slice("grasped")][0] for _ in range(20)]
+    assert max(air) == 0.0 and ph.finger_opening() < 0.005
+
+
+def test_wrong_grasp_type_is_not_a_grasp(make_cfg):
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]"), seed=0)
+    dm.reset()
+    _around_object(dm)  # a top grasp pose
+    total = 0.0
+    for _ in range(15):
+        ts = dm.step(act(True, dz=0.004))
+        total += ts.reward
+    assert dm.task.g_signal and not dm.task.grasped and total == 0.0 and not ts.last()
+
+
+def test_dropped_object_is_a_failure(make_cfg):
+    dm = make_dm_env(make_cfg("task.grasp_types=[top]", "task.lift_height=0.2"), seed=0)
+    dm.reset()
+    _around_object(dm)
+    for _ in range(10):
+        ts = dm.step(act(True))
+    assert dm.task.grasped
+    for _ in range(5):
+        ts = dm.step(act(True, dz=0.005))
+    for _ in range(10):
+        ts = dm.step(act(False))
+        if ts.last():
+            break
+    assert ts.last() and ts.discount == 0.0 and ts.reward == 0.0
+    assert dm.task.failure == "released"
+
+
+def test_table_collision_is_a_failure(make_cfg):
+    dm = make_dm_env(make_cfg(), seed=0)
+    dm.reset()
+    for _ in range(200):
+        ts = dm.step(act(False, dz=-1.0))
+        if ts.last():
+            break
+    assert ts.last() and ts.discount == 0.0 and dm.task.failure == "collision"
+
+
+def test_step_limit_is_truncation(make_cfg):
+    env = make_env(make_cfg("task.max_steps=5"), seed=0)
+    td = env.rollout(10, break_when_any_done=True)
+    assert td.numel() == 5
+    assert td["next", "truncated"][-1].item() and not td["next", "terminated"][-1].item()
+
+
+def test_same_seed_same_episode(make_cfg):
+    cfg = make_cfg()
+    runs = []
+    for seed in (7, 7, 8):
+        env = make_env(cfg, seed=seed)
+        torch.manual_seed(0)
+        runs.append(env.rollout(20, break_when_any_done=False)["next", "observation"])
+    assert torch.equal(runs[0], runs[1])
+    assert not torch.equal(runs[0], runs[2])
+
+
+def test_resized_object_matches_a_fresh_compile(make_cfg):
+    cfg = make_cfg("stage.object_height=[0.05,0.05]", "env.world.object_diameter=[0.032,0.032]",
+                   "env.world.object_mass=[0.7,0.7]")
+    fresh = build_physics(cfg)
+    resized = build_physics(make_cfg())
+    resized.set_object(0.016, 0.05, 0.7)
+    b = fresh._ids()["obj_body"]
+    m1, m2 = fresh.model.ptr, resized.model.ptr
+    assert np.allclose(m1.body_mass[b], m2.body_mass[b])
+    assert np.allclose(m1.body_inertia[b], m2.body_inertia[b], rtol=1e-6)
+    g = fresh._ids()["obj_geom"]
+    assert np.allclose(m1.geom_size[g], m2.geom_size[g])
+    assert np.allclose(m1.geom_rbound[g], m2.geom_rbound[g])
+    assert np.allclose(m1.geom_aabb[g], m2.geom_aabb[g])
+
+
+def test_target_is_clamped_to_region(make_cfg):
+    dm = make_dm_env(make_cfg(), seed=0)
+    dm.reset()
+    for _ in range(100):
+        dm.step(act(False, dz=1.0))
+    assert dm.task.target_pos[2] == pytest.approx(dm.task.cfg.env.world.region_high[2])
+
+
+def test_render_frame(make_cfg):
+    from vdemo.envs.render import render_frame
+
+    cfg = make_cfg("render.width=64", "render.height=48")
+    dm = make_dm_env(cfg, seed=0)
+    dm.reset()
+    frame = render_frame(dm.physics, cfg.render)
+    assert frame.shape == (48, 64, 3) and frame.std() > 0
+
+
+def test_frozen_normalisation_applies_to_demos(make_cfg):
+    from vdemo.envs.make import frozen_observation_norm
+
+    cfg = make_cfg()
+    env = make_env(cfg, normalize=True, seed=0)
+    env.rollout(50, break_when_any_done=False)  # gather statistics
+    env.transform.freeze()
+    norm = frozen_observation_norm(env)
+    raw = make_env(cfg, seed=5)
+    torch.manual_seed(1)
+    demo = raw.rollout(10, break_when_any_done=False)
+    env.set_seed(5)
+    torch.manual_seed(1)
+    seen = env.rollout(10, break_when_any_done=False)
+    assert torch.allclose(norm(demo.clone())["observation"], seen["observation"], atol=1e-5)

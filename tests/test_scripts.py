@@ -1,0 +1,28 @@
+import subprocess
+import sys
+
+from conftest import ROOT
+
+
+def run(*args):
+    return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+def test_train_runs_and_says_what_it_does(tmp_path):
+    out = run("scripts/train.py", "task=grasp", "stage=fixed_height", "task.max_steps=5",
+              f"hydra.run.dir={tmp_path}")
+    assert out.returncode == 0, out.stderr
+    assert "not implemented yet" in out.stdout and "observation (53,)" in out.stdout
+
+
+def test_train_rejects_a_misspelt_key(tmp_path):
+    out = run("scripts/train.py", "task.max_stepz=5", f"hydra.run.dir={tmp_path}")
+    assert out.returncode != 0 and "max_stepz" in out.stderr
+
+
+def test_render_episode_writes_a_video(tmp_path):
+    video = tmp_path / "ep.mp4"
+    out = run("scripts/render_episode.py", "task=grasp", "task.grasp_types=[top]", "policy=scripted",
+              f"out={video}", "render.width=160", "render.height=120")
+    assert out.returncode == 0, out.stderr
+    assert video.stat().st_size > 1000 and "'success': True" in out.stdout
