@@ -1,0 +1,159 @@
+"""Symbolic abstraction of a table scene: one function from object poses to planner facts.
+
+The runtime calls ``abstract`` on the live simulation after every operator; problem
+generators call it on sampled scenes. Frame: the robot's base frame, x away from the robot,
+y to its left. The table area is a grid of ``cell``-sized squares (rows along x, row 0 nearest
+the robot; columns along y), ringed by one row/column of off-table approach cells.
+
+Rules:
+- An object is ``at`` the cell containing its centre; a cell is ``free`` when no object's
+  centre lies in it. A held object is ``holding`` and at no cell.
+- ``front(l, f)``: f is the cell in front of l (one row nearer the robot); ``left(l, a)`` /
+  ``right(l, a)``: the next cell at +y / -y. ``near(a, l)`` for those approach cells, and for
+  ``box_approach`` and ``box``. ``reachable`` holds between all workspace locations.
+- **Blocked from a side.** A side grasp from side d (left/right) of object o needs the
+  approach cell a = d(cell(o)) and the cells in front of a, up to ``corridor`` rows (all rows
+  when ``corridor`` is None), since the gripper arrives from the robot's side: every other
+  object whose centre lies in that corridor blocks the side, the one nearest the robot first.
+  A top grasp needs the two cells beside o along the closing axis (±y) free for the fingers:
+  an object there blocks the front.
+- ``left_free/right_free/front_free(o)`` hold when the side has no blocker; the blocker
+  chain ``next_blocker(o, d, b)``, ``after(o, d, b, b2)`` (``none`` ends it) lets the
+  clear-and-place domain remove them one by one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+DIRECTIONS = ("left", "right", "front")
+HOME, BOX, BOX_APPROACH, DISPOSAL = "home", "box", "box_approach", "disposal"
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    name: str
+    x: float
+    y: float
+    radius: float
+    movable: bool = True
+
+
+@dataclass
+class Grid:
+    cell: float = 0.04
+    x: tuple[float, float] = (0.125, 0.351)
+    y: tuple[float, float] = (-0.2, 0.2)
+    corridor: int | None = None
+
+    @property
+    def rows(self) -> int:
+        return max(1, math.ceil((self.x[1] - self.x[0]) / self.cell - 1e-9))
+
+    @property
+    def cols(self) -> int:
+        return max(1, math.ceil((self.y[1] - self.y[0]) / self.cell - 1e-9))
+
+    def index(self, x: float, y: float) -> tuple[int, int] | None:
+        r = math.floor((x - self.x[0]) / self.cell)
+        c = math.floor((y - self.y[0]) / self.cell)
+        return (r, c) if 0 <= r < self.rows and 0 <= c < self.cols else None
+
+    def center(self, r: int, c: int) -> tuple[float, float]:
+        return self.x[0] + (r + 0.5) * self.cell, self.y[0] + (c + 0.5) * self.cell
+
+    @staticmethod
+    def symbol(r: int, c: int) -> str:
+        return f"c{r + 1}_{c + 1}"  # ring cells (index -1) become c0_*
+
+
+@dataclass
+class Scene:
+    objects: list[SceneObject]
+    box_xy: tuple[float, float] | None = None
+    held: str | None = None
+    robot_at: str = HOME
+    disposal_xy: tuple[float, float] = (0.0, -0.45)
+    home_xy: tuple[float, float] = (0.3, 0.0)
+
+
+@dataclass
+class Abstraction:
+    facts: set[tuple[str, ...]]
+    objects: dict[str, str]  # symbol -> type
+    locations: dict[str, tuple[float, float]]  # location symbol -> xy in the robot frame
+    cells: dict[str, str] = field(default_factory=dict)  # object -> cell symbol
+
+
+def abstract(scene: Scene, grid: Grid) -> Abstraction:
+    R, C = grid.rows, grid.cols
+    names = [o.name for o in scene.objects]
+    if len(set(names)) != len(names):
+        raise ValueError(f"scene objects need unique names: {names}")
+    locations = {grid.symbol(r, c): grid.center(r, c) for r in range(-1, R + 1) for c in range(-1, C + 1)}
+    locations[HOME], locations[DISPOSAL] = scene.home_xy, scene.disposal_xy
+    if scene.box_xy is not None:
+        locations[BOX] = locations[BOX_APPROACH] = tuple(scene.box_xy)
+    facts: set[tuple[str, ...]] = set()
+    occupant: dict[tuple[int, int], SceneObject] = {}
+    cell_of: dict[str, tuple[int, int]] = {}
+    for o in scene.objects:
+        if o.name == scene.held:
+            facts.add(("holding", o.name))
+        else:
+            idx = grid.index(o.x, o.y)
+            if idx is None:
+                raise ValueError(f"object {o.name} at ({o.x:.3f}, {o.y:.3f}) is outside the grid")
+            if idx in occupant:
+                raise ValueError(f"objects {occupant[idx].name} and {o.name} share cell {grid.symbol(*idx)}")
+            occupant[idx], cell_of[o.name] = o, idx
+            facts.add(("at", o.name, grid.symbol(*idx)))
+        if o.movable:
+            facts.add(("movable", o.name))
+    facts.add(("at", "robot", scene.robot_at))
+    for r in range(-1, R + 1):
+        for c in range(-1, C + 1):
+            here = grid.symbol(r, c)
+            if (r, c) not in occupant:
+                facts.add(("free", here))
+            for rel, (rr, cc) in (("front", (r - 1, c)), ("left", (r, c + 1)), ("right", (r, c - 1))):
+                if -1 <= rr <= R and -1 <= cc <= C:
+                    facts.add((rel, here, grid.symbol(rr, cc)))
+                    facts.add(("near", grid.symbol(rr, cc), here))
+    if scene.box_xy is not None:
+        facts.add(("near", BOX_APPROACH, BOX))
+    facts.add(("disposal", DISPOSAL))
+    facts |= {("reachable", a, b) for a in locations for b in locations}
+    for o in scene.objects:
+        if o.name not in cell_of:
+            continue
+        for d in DIRECTIONS:
+            chain = blockers(cell_of[o.name], d, occupant, grid, exclude=o.name)
+            if not chain:
+                facts.add((f"{d}_free", o.name))
+            facts.add(("next_blocker", o.name, d, chain[0] if chain else "none"))
+            for b, b2 in zip(chain, chain[1:] + ["none"]):
+                facts.add(("after", o.name, d, b, b2))
+    objects = {n: "object" for n in names}
+    objects.update({loc: "location" for loc in locations})
+    return Abstraction(facts, objects, locations, {n: grid.symbol(*rc) for n, rc in cell_of.items()})
+
+
+def blockers(rc, direction: str, occupant: dict, grid: Grid, exclude: str) -> list[str]:
+    """Objects blocking ``direction`` of the object at cell ``rc``, nearest the robot first."""
+    r, c = rc
+    if direction == "front":
+        cells = [(r, c - 1), (r, c + 1)]
+    else:
+        ac = c + 1 if direction == "left" else c - 1
+        depth = r + 1 if grid.corridor is None else min(r, grid.corridor) + 1
+        cells = [(r - i, ac) for i in range(depth)]
+    found = [occupant[x] for x in cells if x in occupant and occupant[x].name != exclude]
+    return [o.name for o in sorted(found, key=lambda o: (o.x, o.y))]
+
+
+def restrict(abstraction: Abstraction, predicates) -> set[tuple[str, ...]]:
+    """Facts whose predicate the domain declares (the blocker chain exists only in domains
+    that clear obstacles)."""
+    return {f for f in abstraction.facts if f[0] in predicates}

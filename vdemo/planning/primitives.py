@@ -1,0 +1,26 @@
+"""Predefined primitives named by the skill specs (``callable: module:function``).
+
+They run against an execution runtime (the Panda runtime of the deployment issue), which
+provides ``move_to(location)`` and ``open_gripper()``: the primitives themselves hold no
+robot knowledge, so any runtime implementing those two calls can execute them.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+
+class PrimitiveRuntime(Protocol):
+    def move_to(self, location: str) -> bool: ...
+
+    def open_gripper(self) -> bool: ...
+
+
+def move(runtime: PrimitiveRuntime, loc1: str, loc2: str) -> bool:
+    """move(loc1, loc2): the end effector goes from loc1 (where it is) to loc2."""
+    return runtime.move_to(loc2)
+
+
+def release(runtime: PrimitiveRuntime, obj: str) -> bool:
+    """release(obj): open the gripper where the robot is."""
+    return runtime.open_gripper()

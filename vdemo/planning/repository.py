@@ -1,0 +1,119 @@
+"""Skill repository: one folder per skill with a ``skill.yaml`` spec beside its artifacts.
+
+A spec holds the operator (typed parameters, preconditions, prec_op, add/delete effects)
+and its implementation: a predefined primitive (``callable: module:function``) or a learned
+policy (observation layout, artifacts: weights, normaliser, training config, metrics). Adding
+a folder adds its operator to the planner with no code change. Loading validates every spec
+and raises ``DomainError`` naming the file, the field and the problem.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from vdemo.envs.observations import LAYOUTS
+from vdemo.planning.domain import DomainError, Operator, parse_domain, parse_operator
+
+SPEC = "skill.yaml"
+LEARNED_ARTIFACTS = ("policy", "normalizer", "config", "metrics")
+
+
+@dataclass(frozen=True)
+class Skill:
+    name: str
+    folder: Path
+    operator: Operator
+    kind: str  # "primitive" or "learned"
+    callable: str | None = None
+    trained: bool = False
+    observation_layout: str | None = None
+    artifacts: dict[str, Path] = field(default_factory=dict)
+
+    def resolve_callable(self):
+        module, _, attr = self.callable.partition(":")
+        return getattr(importlib.import_module(module), attr)
+
+
+def read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise DomainError(str(path), "<yaml>", f"not valid YAML: {err}") from None
+    except OSError as err:
+        raise DomainError(str(path), "<file>", f"cannot be read: {err}") from None
+    if not isinstance(data, dict):
+        raise DomainError(str(path), "<top>", "expected a mapping")
+    return data
+
+
+def load_skill(folder: Path, types) -> Skill:
+    path = folder / SPEC
+    src = str(path)
+    data = read_yaml(path)
+    unknown = set(data) - {"operator", "implementation"}
+    if unknown:
+        raise DomainError(src, "<top>", f"unknown field(s) {sorted(unknown)}; allowed: ['implementation', 'operator']")
+    op_spec, impl = data.get("operator"), data.get("implementation")
+    if not isinstance(op_spec, dict) or "name" not in op_spec:
+        raise DomainError(src, "operator", "missing, or without a 'name'")
+    if not isinstance(impl, dict):
+        raise DomainError(src, "implementation", "missing")
+    op_spec = dict(op_spec)
+    operator = parse_operator(op_spec.pop("name"), op_spec, src, types)
+    kind = impl.get("kind")
+    if kind == "primitive":
+        target = impl.get("callable")
+        if not isinstance(target, str) or ":" not in target:
+            raise DomainError(src, "implementation.callable", "expected 'module:function'")
+        module, _, attr = target.partition(":")
+        try:
+            fn = getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError) as err:
+            raise DomainError(src, "implementation.callable", f"{target!r} cannot be imported: {err}") from None
+        if not callable(fn):
+            raise DomainError(src, "implementation.callable", f"{target!r} is not callable")
+        return Skill(folder.name, folder, operator, kind, callable=target)
+    if kind == "learned":
+        layout = impl.get("observation_layout")
+        if layout not in LAYOUTS:
+            raise DomainError(src, "implementation.observation_layout", f"{layout!r} is not one of {sorted(LAYOUTS)}")
+        trained = impl.get("trained")
+        if not isinstance(trained, bool):
+            raise DomainError(src, "implementation.trained", "must be true or false")
+        artifacts = {}
+        if trained:
+            given = impl.get("artifacts") or {}
+            for name in LEARNED_ARTIFACTS:
+                if name not in given:
+                    raise DomainError(src, f"implementation.artifacts.{name}", "missing for a trained skill")
+                p = folder / given[name]
+                if not p.is_file():
+                    raise DomainError(src, f"implementation.artifacts.{name}", f"missing artifact {p}")
+                artifacts[name] = p
+        return Skill(folder.name, folder, operator, kind, trained=trained,
+                     observation_layout=layout, artifacts=artifacts)
+    raise DomainError(src, "implementation.kind", f"{kind!r}: expected 'primitive' or 'learned'")
+
+
+class SkillRepository:
+    def __init__(self, root: str | Path, types: dict):
+        self.root = Path(root)
+        if not self.root.is_dir():
+            raise DomainError(str(self.root), "<folder>", "skill repository folder not found")
+        self.skills: dict[str, Skill] = {}
+        for folder in sorted(p for p in self.root.iterdir() if (p / SPEC).is_file()):
+            skill = load_skill(folder, types)
+            if skill.operator.name in self.skills:
+                other = self.skills[skill.operator.name].folder
+                raise DomainError(str(folder / SPEC), "operator.name", f"{skill.operator.name!r} is also defined in {other}")
+            self.skills[skill.operator.name] = skill
+
+    def operators(self) -> list[Operator]:
+        return [s.operator for s in self.skills.values()]
+
+    def build_domain(self, domain_data: dict, source: str):
+        return parse_domain(domain_data, source, self.operators())
