@@ -14,6 +14,7 @@ problem:
     x: [0.125, 0.351]     # authors' table half, robot frame
     y: [-0.2, 0.2]
     corridor: null        # side-approach corridor depth in rows (null: to the front edge)
+    corridor_width: 3     # side-approach corridor width in columns (hand width + margin)
 planner:
   max_depth: 500
   max_expansions: 200000

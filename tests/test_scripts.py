@@ -26,3 +26,10 @@ def test_render_episode_writes_a_video(tmp_path):
               f"out={video}", "render.width=160", "render.height=120")
     assert out.returncode == 0, out.stderr
     assert video.stat().st_size > 1000 and "'success': True" in out.stdout
+
+
+def test_plan_script_prints_state_plan_and_tree():
+    out = run("scripts/plan.py", "domain=clear_and_place", "problem.obstacles=5", "seed=1")
+    assert out.returncode == 0, out.stderr
+    assert "initial state:" in out.stdout and "decomposition tree:" in out.stdout
+    assert "release(bottle)" in out.stdout and "[m_clear]" in out.stdout

@@ -11,93 +11,93 @@ defaults:
 
 name: clear_and_place
 constants:
-  none: object            # "no blocker": never movable, never anywhere
+  none: item            # "no blocker": never movable, never anywhere
 predicates:
-  next_blocker: [object, direction, object]
-  after: [object, direction, object, object]
-  disposal: [location]
+  next_blocker: [item, direction, item]
+  after: [item, direction, item, item]
+  drop_zone: [location]
 tasks:
-  clear_and_place: {obj: object, loc: location}
-  get: {obj: object, dir: direction}
-  clear: {obj: object, dir: direction}
-  advance: {obj: object, dir: direction, b: object}
-  remove: {ob: object}
-  drop: {ob: object}
+  clear_and_place: {obj: item, loc: location}
+  get: {obj: item, dir: direction}
+  clear: {obj: item, dir: direction}
+  advance: {obj: item, dir: direction, b: item}
+  remove: {ob: item}
+  drop: {ob: item}
 operators:                # symbolic bookkeeping, no motion
   unblock:
-    parameters: {obj: object, dir: direction, b: object}
-    variables: {b2: object}
+    parameters: {obj: item, dir: direction, b: item}
+    variables: {b2: item}
     precondition: ["next_blocker(?obj, ?dir, ?b)", "after(?obj, ?dir, ?b, ?b2)", "?b2 != none"]
     add: ["next_blocker(?obj, ?dir, ?b2)"]
     delete: ["next_blocker(?obj, ?dir, ?b)"]
   unblock_last_left:
-    parameters: {obj: object, b: object}
+    parameters: {obj: item, b: item}
     precondition: ["next_blocker(?obj, left, ?b)", "after(?obj, left, ?b, none)"]
     add: ["next_blocker(?obj, left, none)", "left_free(?obj)"]
     delete: ["next_blocker(?obj, left, ?b)"]
   unblock_last_right:
-    parameters: {obj: object, b: object}
+    parameters: {obj: item, b: item}
     precondition: ["next_blocker(?obj, right, ?b)", "after(?obj, right, ?b, none)"]
     add: ["next_blocker(?obj, right, none)", "right_free(?obj)"]
     delete: ["next_blocker(?obj, right, ?b)"]
   unblock_last_front:
-    parameters: {obj: object, b: object}
+    parameters: {obj: item, b: item}
     precondition: ["next_blocker(?obj, front, ?b)", "after(?obj, front, ?b, none)"]
     add: ["next_blocker(?obj, front, none)", "front_free(?obj)"]
     delete: ["next_blocker(?obj, front, ?b)"]
 methods:
   m_clear_and_place_free_side:   # a side that is already free needs no clearing
     task: "clear_and_place(?obj, ?loc)"
-    parameters: {obj: object, loc: location, dir: direction}
+    parameters: {obj: item, loc: location, dir: direction}
     precondition: ["movable(?obj)", "?dir != front", "next_blocker(?obj, ?dir, none)"]
     subtasks: ["get(?obj, ?dir)", "leave(?obj, ?loc)"]
   m_clear_and_place:
     task: "clear_and_place(?obj, ?loc)"
-    parameters: {obj: object, loc: location, dir: direction}
+    parameters: {obj: item, loc: location, dir: direction}
     precondition: ["movable(?obj)", "?dir != front"]
     subtasks: ["get(?obj, ?dir)", "leave(?obj, ?loc)"]
   m_get:                        # take(obj, lat) picks the left or right method itself
     task: "get(?obj, ?dir)"
-    parameters: {obj: object, dir: direction}
+    parameters: {obj: item, dir: direction}
     precondition: []
     subtasks: ["clear(?obj, ?dir)", "take(?obj, lat)"]
   m_clear_done:
     task: "clear(?obj, ?dir)"
-    parameters: {obj: object, dir: direction}
+    parameters: {obj: item, dir: direction}
     precondition: ["next_blocker(?obj, ?dir, none)"]
     subtasks: []
   m_clear:                      # recursive: remove the next blocker, then clear again
     task: "clear(?obj, ?dir)"
-    parameters: {obj: object, dir: direction, ob: object}
+    parameters: {obj: item, dir: direction, ob: item}
     precondition: ["next_blocker(?obj, ?dir, ?ob)", "movable(?ob)"]
     subtasks: ["remove(?ob)", "advance(?obj, ?dir, ?ob)", "clear(?obj, ?dir)"]
   m_advance:
     task: "advance(?obj, ?dir, ?b)"
-    parameters: {obj: object, dir: direction, b: object}
+    parameters: {obj: item, dir: direction, b: item}
     precondition: []
     subtasks: ["unblock(?obj, ?dir, ?b)"]
   m_advance_last_left:
     task: "advance(?obj, ?dir, ?b)"
-    parameters: {obj: object, dir: direction, b: object}
+    parameters: {obj: item, dir: direction, b: item}
     precondition: ["?dir = left"]
     subtasks: ["unblock_last_left(?obj, ?b)"]
   m_advance_last_right:
     task: "advance(?obj, ?dir, ?b)"
-    parameters: {obj: object, dir: direction, b: object}
+    parameters: {obj: item, dir: direction, b: item}
     precondition: ["?dir = right"]
     subtasks: ["unblock_last_right(?obj, ?b)"]
   m_advance_last_front:
     task: "advance(?obj, ?dir, ?b)"
-    parameters: {obj: object, dir: direction, b: object}
+    parameters: {obj: item, dir: direction, b: item}
     precondition: ["?dir = front"]
     subtasks: ["unblock_last_front(?obj, ?b)"]
   m_remove:
     task: "remove(?ob)"
-    parameters: {ob: object}
+    parameters: {ob: item}
     precondition: []
     subtasks: ["take(?ob, top)", "drop(?ob)"]
   m_drop:
     task: "drop(?ob)"
-    parameters: {ob: object, loc1: location, d: location}
-    precondition: ["holding(?ob)", "at(robot, ?loc1)", "disposal(?d)"]
+    parameters: {ob: item, loc1: location, d: location}
+    precondition: ["holding(?ob)", "at(robot, ?loc1)", "drop_zone(?d)"]
     subtasks: ["move(?loc1, ?d)", "release(?ob)"]

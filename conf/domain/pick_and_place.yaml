@@ -1,17 +1,17 @@
 # Pick-and-place domain (paper §5.2.1, §5.3.2). Operators come from the skill repository
 # (skills/*/skill.yaml): pickUp and place (learned), move and release (predefined).
-# Locations are symbols; front/left/right(l, l2) say that l2 is the front/left/right
+# Locations are symbols; front_of/left_of/right_of(l, l2) say that l2 is the front/left/right
 # approach location of l (the paper's derived locations front(l), left(l), right(l)).
 name: pick_and_place
 types:                    # type: parent type (null for a root type)
   location: null
   thing: null
-  robot: thing
-  object: thing
+  agent: thing
+  item: thing
   grasp_mode: null
   direction: null
 constants:                # constant: type
-  robot: robot
+  robot: agent
   top: grasp_mode
   side: grasp_mode
   lat: grasp_mode
@@ -21,43 +21,43 @@ constants:                # constant: type
 predicates:               # predicate: argument types
   at: [thing, location]
   free: [location]
-  movable: [object]
-  holding: [object]
+  movable: [item]
+  holding: [item]
   reachable: [location, location]
   near: [location, location]
-  front_free: [object]
-  left_free: [object]
-  right_free: [object]
-  front: [location, location]
-  left: [location, location]
-  right: [location, location]
+  front_free: [item]
+  left_free: [item]
+  right_free: [item]
+  front_of: [location, location]
+  left_of: [location, location]
+  right_of: [location, location]
 tasks:                    # compound task: typed parameters
-  pick_and_place: {obj: object, mode: grasp_mode, loc: location}
-  take: {obj: object, mode: grasp_mode}
-  leave: {obj: object, loc: location}
+  pick_and_place: {obj: item, mode: grasp_mode, loc: location}
+  take: {obj: item, mode: grasp_mode}
+  leave: {obj: item, loc: location}
 methods:                  # tried in this order
   m_pick_and_place:
     task: "pick_and_place(?obj, ?mode, ?loc)"
-    parameters: {obj: object, mode: grasp_mode, loc: location}
+    parameters: {obj: item, mode: grasp_mode, loc: location}
     precondition: []
     subtasks: ["take(?obj, ?mode)", "leave(?obj, ?loc)"]
   m_take_left:
     task: "take(?obj, ?mode)"
-    parameters: {obj: object, mode: grasp_mode, loc1: location, loc2: location, lside: location}
-    precondition: ["?mode = lat", "movable(?obj)", "left_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "left(?loc2, ?lside)"]
+    parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, lside: location}
+    precondition: ["?mode = lat", "movable(?obj)", "left_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "left_of(?loc2, ?lside)"]
     subtasks: ["move(?loc1, ?lside)", "pickUp(side, ?obj)"]
   m_take_right:
     task: "take(?obj, ?mode)"
-    parameters: {obj: object, mode: grasp_mode, loc1: location, loc2: location, rside: location}
-    precondition: ["?mode = lat", "movable(?obj)", "right_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "right(?loc2, ?rside)"]
+    parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, rside: location}
+    precondition: ["?mode = lat", "movable(?obj)", "right_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "right_of(?loc2, ?rside)"]
     subtasks: ["move(?loc1, ?rside)", "pickUp(side, ?obj)"]
   m_take_top:
     task: "take(?obj, ?mode)"
-    parameters: {obj: object, mode: grasp_mode, loc1: location, loc2: location, fside: location}
-    precondition: ["?mode = top", "movable(?obj)", "front_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "front(?loc2, ?fside)"]
+    parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, fside: location}
+    precondition: ["?mode = top", "movable(?obj)", "front_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "front_of(?loc2, ?fside)"]
     subtasks: ["move(?loc1, ?fside)", "pickUp(top, ?obj)"]
   m_leave:
     task: "leave(?obj, ?loc)"
-    parameters: {obj: object, loc: location, loc1: location, loc2: location}
+    parameters: {obj: item, loc: location, loc1: location, loc2: location}
     precondition: ["holding(?obj)", "at(robot, ?loc1)", "near(?loc2, ?loc)"]
     subtasks: ["move(?loc1, ?loc2)", "place(?obj, ?loc2, ?loc)", "release(?obj)"]

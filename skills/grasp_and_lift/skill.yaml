@@ -1,7 +1,7 @@
 # Learned skill (paper §4.5, §5.2.1): grasp an object top or side and lift it.
 operator:
   name: pickUp
-  parameters: {mode: grasp_mode, obj: object}
+  parameters: {mode: grasp_mode, obj: item}
   variables: {loc1: location, loc2: location}
   precondition: ["not holding(?obj)", "movable(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "reachable(?loc1, ?loc2)"]
   prec_op: ["near(?loc1, ?loc2)"]

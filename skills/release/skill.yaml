@@ -1,7 +1,7 @@
 # Predefined primitive (paper §5.2.1): open the gripper and let the held object go.
 operator:
   name: release
-  parameters: {obj: object}
+  parameters: {obj: item}
   variables: {loc2: location}
   precondition: ["holding(?obj)", "at(robot, ?loc2)"]
   add: ["at(?obj, ?loc2)"]

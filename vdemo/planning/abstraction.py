@@ -8,13 +8,15 @@ the robot; columns along y), ringed by one row/column of off-table approach cell
 Rules:
 - An object is ``at`` the cell containing its centre; a cell is ``free`` when no object's
   centre lies in it. A held object is ``holding`` and at no cell.
-- ``front(l, f)``: f is the cell in front of l (one row nearer the robot); ``left(l, a)`` /
-  ``right(l, a)``: the next cell at +y / -y. ``near(a, l)`` for those approach cells, and for
+- ``front_of(l, f)``: f is the cell in front of l (one row nearer the robot);
+  ``left_of(l, a)`` / ``right_of(l, a)``: the next cell at +y / -y (the paper's derived
+  locations front(l), left(l), right(l)). ``near(a, l)`` for those approach cells, and for
   ``box_approach`` and ``box``. ``reachable`` holds between all workspace locations.
-- **Blocked from a side.** A side grasp from side d (left/right) of object o needs the
-  approach cell a = d(cell(o)) and the cells in front of a, up to ``corridor`` rows (all rows
-  when ``corridor`` is None), since the gripper arrives from the robot's side: every other
-  object whose centre lies in that corridor blocks the side, the one nearest the robot first.
+- **Blocked from a side.** A side grasp from side d (left/right) of object o needs a corridor
+  free: the approach cell a = d(cell(o)) and the cells in front of it, ``corridor`` rows deep
+  (to the front edge when None) and ``corridor_width`` columns wide centred on a's column,
+  since the hand arrives from the robot's side. Every other object whose centre lies in that
+  corridor blocks the side; they are removed nearest the robot first.
   A top grasp needs the two cells beside o along the closing axis (±y) free for the fingers:
   an object there blocks the front.
 - ``left_free/right_free/front_free(o)`` hold when the side has no blocker; the blocker
@@ -45,7 +47,8 @@ class Grid:
     cell: float = 0.04
     x: tuple[float, float] = (0.125, 0.351)
     y: tuple[float, float] = (-0.2, 0.2)
-    corridor: int | None = None
+    corridor: int | None = None  # rows in front of the approach cell (None: to the front edge)
+    corridor_width: int = 3  # columns, centred on the approach column
 
     @property
     def rows(self) -> int:
@@ -117,13 +120,13 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
             here = grid.symbol(r, c)
             if (r, c) not in occupant:
                 facts.add(("free", here))
-            for rel, (rr, cc) in (("front", (r - 1, c)), ("left", (r, c + 1)), ("right", (r, c - 1))):
+            for rel, (rr, cc) in (("front_of", (r - 1, c)), ("left_of", (r, c + 1)), ("right_of", (r, c - 1))):
                 if -1 <= rr <= R and -1 <= cc <= C:
                     facts.add((rel, here, grid.symbol(rr, cc)))
                     facts.add(("near", grid.symbol(rr, cc), here))
     if scene.box_xy is not None:
         facts.add(("near", BOX_APPROACH, BOX))
-    facts.add(("disposal", DISPOSAL))
+    facts.add(("drop_zone", DISPOSAL))
     facts |= {("reachable", a, b) for a in locations for b in locations}
     for o in scene.objects:
         if o.name not in cell_of:
@@ -135,7 +138,7 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
             facts.add(("next_blocker", o.name, d, chain[0] if chain else "none"))
             for b, b2 in zip(chain, chain[1:] + ["none"]):
                 facts.add(("after", o.name, d, b, b2))
-    objects = {n: "object" for n in names}
+    objects = {n: "item" for n in names}
     objects.update({loc: "location" for loc in locations})
     return Abstraction(facts, objects, locations, {n: grid.symbol(*rc) for n, rc in cell_of.items()})
 
@@ -148,7 +151,8 @@ def blockers(rc, direction: str, occupant: dict, grid: Grid, exclude: str) -> li
     else:
         ac = c + 1 if direction == "left" else c - 1
         depth = r + 1 if grid.corridor is None else min(r, grid.corridor) + 1
-        cells = [(r - i, ac) for i in range(depth)]
+        half = grid.corridor_width // 2
+        cells = [(r - i, ac + j) for i in range(depth) for j in range(-half, half + 1)]
     found = [occupant[x] for x in cells if x in occupant and occupant[x].name != exclude]
     return [o.name for o in sorted(found, key=lambda o: (o.x, o.y))]
 

@@ -64,24 +64,35 @@ class Problem:
 
 
 class _State:
-    """Static facts indexed once; fluent facts copied on write (they are few)."""
+    """Static facts as sets (first-argument indexes built on first use); fluent facts
+    copied on write (they are few)."""
 
-    def __init__(self, static: dict, fluent: frozenset):
+    def __init__(self, static: dict[str, set], fluent: frozenset, index: dict | None = None):
         self.static, self.fluent = static, fluent
+        self._index = index if index is not None else {}
+
+    def derive(self, fluent: frozenset) -> _State:
+        return _State(self.static, fluent, self._index)
 
     def candidates(self, pattern: Atom, binding: dict) -> list[Atom]:
-        first = pattern[1] if len(pattern) > 1 else None
-        if first is not None and is_var(first):
-            first = binding.get(first)
-        if pattern[0] in self.static:
-            table = self.static[pattern[0]]
-            return table.get(first, []) if first is not None else table[None]
-        return [f for f in self.fluent if f[0] == pattern[0]]
+        grounded = substitute(pattern, binding)
+        if not any(is_var(t) for t in grounded[1:]):
+            return [grounded] if self.holds(grounded) else []
+        if pattern[0] not in self.static:
+            return sorted(f for f in self.fluent if f[0] == pattern[0])
+        first = grounded[1] if len(grounded) > 1 and not is_var(grounded[1]) else None
+        index = self._index.get(pattern[0])
+        if index is None:
+            index = self._index[pattern[0]] = defaultdict(list)
+            for fact in sorted(self.static[pattern[0]]):
+                index[None].append(fact)
+                if len(fact) > 1:
+                    index[fact[1]].append(fact)
+        return index.get(first, [])
 
     def holds(self, atom: Atom) -> bool:
-        if atom[0] in self.static:
-            return atom in self.static[atom[0]].get(atom[1] if len(atom) > 1 else None, ())
-        return atom in self.fluent
+        facts = self.static.get(atom[0])
+        return atom in (facts if facts is not None else self.fluent)
 
 
 class Planner:
@@ -171,24 +182,16 @@ class Planner:
                 by_type_cache[t] = sorted(o for o, ot in self._object_types.items() if self.domain.is_subtype(ot, t))
             return by_type_cache[t]
 
-        static = defaultdict(lambda: defaultdict(list))
+        static = {p: set() for p in self._static}
         fluent = set()
         for fact in problem.state:
-            if fact[0] not in self.domain.predicates:
-                raise PlanningError(f"state fact {format_atom(fact)} uses unknown predicate {fact[0]!r}")
-            if fact[0] in self._static:
-                table = static[fact[0]]
-                table[None].append(fact)  # all facts of the predicate
-                if len(fact) > 1:
-                    table[fact[1]].append(fact)  # indexed by first argument
-            else:
+            table = static.get(fact[0])
+            if table is not None:
+                table.add(fact)
+            elif fact[0] in self.domain.predicates:
                 fluent.add(fact)
-        for table in static.values():
-            for key in table:
-                table[key].sort()
-        static = {p: dict(t) for p, t in static.items()}
-        for p in self._static:
-            static.setdefault(p, {None: []})
+            else:
+                raise PlanningError(f"state fact {format_atom(fact)} uses unknown predicate {fact[0]!r}")
         for task in problem.tasks:
             if task[0] not in self.domain.tasks and task[0] not in self.domain.operators:
                 raise PlanningError(f"unknown task {format_atom(task)}")
@@ -231,7 +234,7 @@ class Planner:
                 for b in self._satisfy(op.all_preconditions, state, binding, op.typed_vars, objects_by_type, failures):
                     delete = {substitute(a, b) for a in op.delete}
                     add = {substitute(a, b) for a in op.add}
-                    new = _State(state.static, (state.fluent - delete) | add)
+                    new = state.derive((state.fluent - delete) | add)
                     ground = substitute((op.name, *(v for v, _ in op.parameters)), b)
                     produced = True
                     yield new, rest, (ground, plan), ((parent, format_atom(ground), next(self._ids)), edges)

@@ -1,0 +1,55 @@
+"""From a plan config (``conf/plan.yaml``) to a planned problem: what ``plan.py`` and the
+planning benchmark share."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from omegaconf import OmegaConf
+
+from vdemo.planning.abstraction import Abstraction, Grid
+from vdemo.planning.load import build_domain
+from vdemo.planning.planner import Planner, Problem
+from vdemo.planning.problems import clear_and_place_scene, make_problem, pick_and_place_scene
+
+
+@dataclass
+class PlanningSetup:
+    domain: object
+    problem: Problem
+    abstraction: Abstraction
+    planner: Planner
+
+
+def grid_from(cfg) -> Grid:
+    g = OmegaConf.to_container(cfg.problem.grid)
+    return Grid(cell=g["cell"], x=tuple(g["x"]), y=tuple(g["y"]), corridor=g["corridor"],
+                corridor_width=g["corridor_width"])
+
+
+def setup_from_config(cfg) -> PlanningSetup:
+    domain, _ = build_domain(cfg.domain, cfg.skills)
+    grid = grid_from(cfg)
+    rng = np.random.default_rng(cfg.seed)
+    if domain.name == "clear_and_place":
+        scene = clear_and_place_scene(rng, grid, int(cfg.problem.obstacles))
+        problem, abstraction = make_problem(domain, scene, grid, "clear_and_place", obj="bottle")
+    elif domain.name == "pick_and_place":
+        scene = pick_and_place_scene(rng, grid, str(cfg.problem.object))
+        problem, abstraction = make_problem(domain, scene, grid, "pick_and_place",
+                                            obj=str(cfg.problem.object), mode=str(cfg.problem.mode))
+    else:
+        raise ValueError(f"domain {domain.name!r} has no problem generator")
+    planner = Planner(domain, max_depth=cfg.planner.max_depth, max_expansions=cfg.planner.max_expansions)
+    return PlanningSetup(domain, problem, abstraction, planner)
+
+
+def describe_state(setup: PlanningSetup) -> str:
+    """The initial state without the bulky static relations (reachable, adjacency)."""
+    hidden = {"reachable", "near", "front_of", "left_of", "right_of", "free"}
+    facts = sorted(f for f in setup.problem.state if f[0] not in hidden)
+    free = sum(1 for f in setup.problem.state if f[0] == "free")
+    lines = [f"  {f[0]}({', '.join(f[1:])})" for f in facts]
+    lines.append(f"  (+ {free} free cells and the reachable/near/front_of/left_of/right_of relations)")
+    return "\n".join(lines)
