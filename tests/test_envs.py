@@ -71,7 +71,7 @@ def test_place_observation_semantics(make_cfg):
     assert np.allclose(f["base_to_zone"], (f["zone_pos"] - lowest).mean(axis=0), atol=1e-6)
     assert f["grasped"][0] == 1.0  # starts holding the object
     start = PlaceTask.base_center(dm.physics)
-    assert np.linalg.norm(f["zone_pos"] - start) == pytest.approx(0.2, abs=1e-5)  # float32 obs
+    assert np.linalg.norm(f["zone_pos"][:2] - start[:2]) == pytest.approx(0.2, abs=1e-5)  # float32 obs
     assert f["zone_pos"][2] >= 0.0
 
 

@@ -117,11 +117,36 @@ class RenderConfig:
 
 
 @dataclass
+class OperatorStyle:
+    """Human-like variability of the scripted virtual operator."""
+
+    speed: float = 0.0045  # m per decision the controller travels
+    speed_jitter: float = 0.2  # relative
+    pose_noise: float = 0.0005  # m, per-decision controller jitter
+    pause_prob: float = 0.01  # chance per decision to start a pause
+    pause_len: list[int] = field(default_factory=lambda: [2, 8])  # decisions, [low, high)
+    hold_after_grasp: int = 3  # decisions to wait once G = 1 before lifting
+
+
+@dataclass
+class DemosConfig:
+    n: int = 50  # successful episodes to keep
+    operator: str = "scripted"  # scripted | keyboard | spacemouse
+    out: str | None = None  # default: data/demos/<task>_<operator>
+    top_fraction: float = 0.5  # grasp: share of top grasps (paper: 25 top + 25 side)
+    keep_failures: bool = False
+    append: bool = False  # add to an existing dataset (e.g. after a killed run) instead of refusing
+    max_attempts: int = 0  # 0: 3 x n
+    style: OperatorStyle = field(default_factory=OperatorStyle)
+
+
+@dataclass
 class VdemoConfig:
     task: TaskConfig = MISSING
     stage: StageConfig = MISSING
     env: EnvConfig = MISSING
     render: RenderConfig = field(default_factory=RenderConfig)
+    demos: DemosConfig = field(default_factory=DemosConfig)
     seed: int = 0
     num_envs: int = 1
 
@@ -141,6 +166,13 @@ def load_config(overrides: list[str] | None = None, config_name: str = "config")
     register_configs()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name=config_name, overrides=list(overrides or []))
+    validate(cfg)
+    return cfg
+
+
+def config_from_dict(data: dict) -> DictConfig:
+    """A stored config (e.g. a dataset episode's) back into the typed schema, validated."""
+    cfg = OmegaConf.merge(OmegaConf.structured(VdemoConfig), data)
     validate(cfg)
     return cfg
 
@@ -204,3 +236,7 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "task.side_max_tilt_deg", 0.0, 90.0)
     _range(cfg, "task.upright_max_deg", 0.0, 90.0)
     _range(cfg, "num_envs", 1, None)
+    if cfg.demos.operator not in ("scripted", "keyboard", "spacemouse"):
+        raise ConfigError(f"demos.operator={cfg.demos.operator!r}: choose scripted, keyboard or spacemouse")
+    _range(cfg, "demos.n", 1, None)
+    _range(cfg, "demos.top_fraction", 0.0, 1.0)

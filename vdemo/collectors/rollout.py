@@ -30,7 +30,7 @@ def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, o
         steps.append(td.clone())
         if on_step is not None:
             on_step(env)
-        if td["next", "done"].item():
+        if td["next", "done"].item() or operator.should_stop():
             break
         td = step_mdp(td)
     return torch.stack(steps)

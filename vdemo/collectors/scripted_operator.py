@@ -14,22 +14,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from vdemo.collectors.teleop import ControllerState, Operator
+from vdemo.config import OperatorStyle
 from vdemo.envs import geometry as geo
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 
 DOWN_QUAT = np.array([1.0, 0.0, 0.0, 0.0])
 MIN_SIDE_HEIGHT = 0.03  # keeps the palm clear of the table in a side grasp
 MIN_TOP_HEIGHT = 0.022  # pad half-length plus a little: fingertips clear the table
-
-
-@dataclass
-class OperatorStyle:
-    speed: float = 0.0045  # m per decision the controller travels
-    speed_jitter: float = 0.2  # relative
-    pose_noise: float = 0.0005  # m, per-decision controller jitter
-    pause_prob: float = 0.01  # chance per decision to start a pause
-    pause_len: tuple[int, int] = (2, 8)  # decisions
-    hold_after_grasp: int = 3  # decisions to wait once G = 1 before lifting
 
 
 @dataclass

@@ -2,8 +2,8 @@
 
 Start: a record from the grasp end-state dataset fixes object size, object pose in the
 gripper, gripper orientation and opening; the gripper position is re-sampled in the spawn
-region. The zone is a point ``zone_distance`` from the object's start base centre, above the
-table, inside the object area; it is visual only. Each step in which the object's base centre
+region. The zone is a point ``zone_distance`` (horizontally) from the object's start base centre, at
+a random height above the table, inside the object area; it is visual only. Each step in which the object's base centre
 is within ``zone_radius`` horizontally and ``zone_tolerance`` vertically of the zone while the
 object's axis is within ``upright_max_deg`` of vertical earns R_place; ``n_place`` such steps
 in a row succeed. Failures: release, gripper-table collision, the object touching the
@@ -38,15 +38,15 @@ class PlaceTask(GripperTask):
         self._reward = 0.0
 
     def _sample_zone(self, base_center: np.ndarray) -> np.ndarray:
+        """``zone_distance`` from the start horizontally, at a random height above the table."""
         t, w = self.cfg.task, self.cfg.env.world
         lo, hi = np.array(w.object_low), np.array(w.object_high)
         for _ in range(1000):
-            u = self.random.normal(size=3)
-            u /= np.linalg.norm(u)
-            zone = base_center + t.zone_distance * u
-            if 0.0 <= zone[2] <= t.zone_max_height and np.all(zone[:2] >= lo) and np.all(zone[:2] <= hi):
-                return zone
-        raise RuntimeError("could not place a target zone in the object area; check task.zone_*")
+            angle = self.random.uniform(-np.pi, np.pi)
+            xy = base_center[:2] + t.zone_distance * np.array([np.cos(angle), np.sin(angle)])
+            if np.all(xy >= lo) and np.all(xy <= hi):
+                return np.array([xy[0], xy[1], self.random.uniform(0.0, t.zone_max_height)])
+        raise RuntimeError("could not place a target zone in the object area; check task.zone_distance")
 
     def initialize_episode(self, physics):
         rec = self.states[int(self.random.randint(self.states.batch_size[0]))]

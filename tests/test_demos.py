@@ -1,0 +1,160 @@
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from vdemo.collectors.demos import DatasetError, DemoDataset, demo_buffer
+from vdemo.collectors.recorder import record
+from vdemo.collectors.replay import replay_episode
+from vdemo.collectors.teleop import ControllerState, Operator
+from vdemo.envs.grasp_states import load_grasp_states
+from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+
+
+@pytest.fixture(scope="module")
+def grasp_demos(tmp_path_factory):
+    from vdemo.config import load_config
+
+    out = tmp_path_factory.mktemp("demos") / "grasp"
+    cfg = load_config(["task=grasp", "stage=random_height", "demos.n=4", f"demos.out={out}"])
+    stats = record(cfg)
+    return out, stats
+
+
+def test_record_writes_top_and_side_episodes(grasp_demos):
+    out, stats = grasp_demos
+    assert stats.successes == {"top": 2, "side": 2} and stats.rate("top") == 1.0
+    ds = DemoDataset(out, GRASP_LAYOUT)
+    assert len(ds) == 4 and [ds.meta(i)["grasp_type"] for i in range(4)] == ["top", "top", "side", "side"]
+    ep = ds.episode(0)
+    meta = ds.meta(0)
+    assert ep["observation"].shape == (meta["steps"], 53) and ep["action", "move"].shape == (meta["steps"], 7)
+    assert ep["next", "success"][-1].item() and meta["env_config"]["task"]["name"] == "grasp"
+    # end states of the successful grasps, in the place task's format
+    assert load_grasp_states(out / "grasp_states").batch_size[0] == 4
+
+
+def test_layout_mismatch_is_a_clear_error(grasp_demos):
+    out, _ = grasp_demos
+    with pytest.raises(DatasetError, match="does not match"):
+        DemoDataset(out, PLACE_LAYOUT)
+
+
+def test_corrupt_episode_is_a_clear_error(grasp_demos, tmp_path):
+    import shutil
+
+    out, _ = grasp_demos
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    ds = DemoDataset(copy, GRASP_LAYOUT)
+    target = ds.episodes[1] / "observation.memmap"
+    data = bytearray(target.read_bytes())
+    data[10] ^= 0xFF
+    target.write_bytes(bytes(data))
+    with pytest.raises(DatasetError, match="observation.*corrupt"):
+        ds.episode(1)
+    (copy / "info.json").write_text("{not json")
+    with pytest.raises(DatasetError, match="corrupt"):
+        DemoDataset(copy)
+
+
+def test_half_written_episode_is_ignored(grasp_demos, tmp_path):
+    import shutil
+
+    out, _ = grasp_demos
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    (copy / "episodes" / ".tmp-deadbeef").mkdir()  # what a killed writer leaves
+    assert len(DemoDataset(copy, GRASP_LAYOUT)) == 4
+
+
+def test_recording_into_an_existing_dataset_needs_append(grasp_demos):
+    from vdemo.config import load_config
+
+    out, _ = grasp_demos
+    cfg = load_config(["task=grasp", "demos.n=1", f"demos.out={out}"])
+    with pytest.raises(DatasetError, match="append"):
+        record(cfg)
+
+
+def test_replay_reproduces_the_recorded_outcome(grasp_demos):
+    out, _ = grasp_demos
+    ds = DemoDataset(out, GRASP_LAYOUT)
+    for i in (0, 3):
+        result = replay_episode(ds, i)
+        assert result["reproduced"] and result["replayed_success"]
+        assert result["start_error"] == 0.0 and result["final_error"] < 1e-5
+
+
+def test_one_buffer_serves_gail_and_bc(grasp_demos):
+    out, _ = grasp_demos
+    ds = DemoDataset(out, GRASP_LAYOUT)
+    buffer = demo_buffer(ds, batch_size=32)
+    batch = buffer.sample()
+    assert batch["observation"].shape == (32, 53) and batch["action", "move"].shape == (32, 7)
+    assert len(buffer) == sum(ds.meta(i)["steps"] for i in range(len(ds)))
+
+
+class Idle(Operator):
+    def reset(self, observation, target_pose):
+        self.ctrl = ControllerState(np.asarray(target_pose[:3], float), np.asarray(target_pose[3:7], float), False)
+
+    def __call__(self, observation, target_pose):
+        return self.ctrl
+
+
+def test_failed_episodes_are_counted_and_kept_out(tmp_path):
+    from vdemo.config import load_config
+
+    cfg = load_config(["task=grasp", "task.max_steps=5", "demos.n=2", "demos.max_attempts=2",
+                       f"demos.out={tmp_path / 'd'}"])
+    stats = record(cfg, operator_factory=lambda *a: Idle())
+    assert stats.attempts == {"top": 2, "side": 2} and sum(stats.successes.values()) == 0
+    assert stats.failures == {"timeout": 4}
+    assert not any((tmp_path / "d" / "episodes").iterdir())
+
+
+def test_keyboard_operator_moves_rotates_and_toggles():
+    from vdemo.collectors.devices import GLFW_CODES, KeyboardOperator
+    from vdemo.envs import geometry as geo
+
+    op = KeyboardOperator(step=0.01, angle=np.deg2rad(10))
+    op.reset(None, np.array([0, 0, 0.2, 1, 0, 0, 0]))
+    for key in ("W", "W", "A", "F", "SPACE", "Q"):
+        op.on_key(GLFW_CODES[key])
+    ctrl = op(None, None)
+    assert np.allclose(ctrl.pos, [0.02, 0.01, 0.19]) and ctrl.grip
+    assert np.rad2deg(geo.quat_angle(ctrl.quat)) == pytest.approx(10)
+    assert not op.should_stop()
+    op.on_key(GLFW_CODES["BACKSPACE"])
+    assert op.should_stop() and op.discarded
+
+
+def test_spacemouse_without_package_says_what_to_install(monkeypatch):
+    import builtins
+
+    real = builtins.__import__
+
+    def fake(name, *a, **k):
+        if name == "pyspacemouse":
+            raise ImportError("no module")
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", fake)
+    from vdemo.collectors.devices import SpaceMouseOperator
+
+    with pytest.raises(RuntimeError, match="spacemouse"):
+        SpaceMouseOperator()
+
+
+def test_committed_demo_datasets_match_the_envs():
+    from vdemo.config import repo_path
+
+    grasp = DemoDataset(repo_path("data/demos/grasp_scripted"), GRASP_LAYOUT)
+    place = DemoDataset(repo_path("data/demos/place_scripted"), PLACE_LAYOUT)
+    assert len(grasp) == 50 and len(place) == 50
+    assert sum(grasp.meta(i)["grasp_type"] == "top" for i in range(50)) == 25
+    info = json.loads((repo_path("data/demos/grasp_scripted") / "info.json").read_text())
+    assert info["task"] == "grasp"
+    assert torch.isfinite(grasp.episode(0)["observation"]).all()

@@ -1,0 +1,166 @@
+"""Demonstration datasets: one memory-mapped TensorDict folder per episode.
+
+Layout (robomimic/LeRobot style, TorchRL-native):
+
+    <dataset>/info.json              task, observation layout, format version
+    <dataset>/episodes/000007/       the episode's steps in TorchRL layout
+                                     (observation, action.move, action.grip, next.*)
+    <dataset>/episodes/000007/episode.json
+                                     seed, grasp type, success, failure, steps, the env config
+                                     it was recorded with, and a checksum of every tensor
+
+An episode is written to a temporary folder and renamed into place, so a run killed midway
+leaves every earlier episode readable. ``DemoDataset`` checks the layout against the env's
+and every checksum, and ``demo_buffer`` serves the transitions to GAIL and BC through one
+TorchRL replay buffer.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import uuid
+from pathlib import Path
+
+import torch
+from omegaconf import OmegaConf
+from tensordict import TensorDict
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import RandomSampler
+
+from vdemo.envs.observations import Layout
+
+FORMAT_VERSION = 1
+INFO, EPISODE = "info.json", "episode.json"
+STEP_KEYS = (
+    "observation", ("action", "move"), ("action", "grip"),
+    ("next", "observation"), ("next", "reward"), ("next", "done"),
+    ("next", "terminated"), ("next", "truncated"), ("next", "success"),
+)
+
+
+class DatasetError(ValueError):
+    """A demonstration dataset is missing, corrupt, or does not fit the environment."""
+
+
+def _digest(t: torch.Tensor) -> str:
+    return hashlib.sha256(t.contiguous().numpy().tobytes()).hexdigest()
+
+
+def _key(k) -> str:
+    return ".".join(k) if isinstance(k, tuple) else k
+
+
+class DemoWriter:
+    def __init__(self, path: str | Path, task: str, layout: Layout, append: bool = False):
+        self.path = Path(path)
+        existing = self.path / "episodes"
+        if existing.is_dir() and any(p.name.isdigit() for p in existing.iterdir()) and not append:
+            raise DatasetError(f"{self.path} already holds episodes; delete it, choose another "
+                               "demos.out, or pass demos.append=true to add to it")
+        info = {"format_version": FORMAT_VERSION, "task": task, "layout": layout.to_dict()}
+        if (self.path / INFO).exists():
+            old = json.loads((self.path / INFO).read_text())
+            if old != info:
+                raise DatasetError(f"{self.path} holds a different dataset ({old['task']}, "
+                                   f"{old['layout']['name']}); choose another demos.out")
+        else:
+            self.path.mkdir(parents=True, exist_ok=True)
+            _atomic_text(self.path / INFO, json.dumps(info, indent=1))
+        (self.path / "episodes").mkdir(exist_ok=True)
+
+    def next_index(self) -> int:
+        done = [int(p.name) for p in (self.path / "episodes").iterdir() if p.name.isdigit()]
+        return max(done, default=-1) + 1
+
+    def write(self, steps: TensorDict, meta: dict, cfg) -> Path:
+        steps = steps.select(*STEP_KEYS).cpu()
+        index = self.next_index()
+        final = self.path / "episodes" / f"{index:06d}"
+        tmp = self.path / "episodes" / f".tmp-{uuid.uuid4().hex[:8]}"
+        steps.memmap(tmp)
+        meta = dict(meta, steps=int(steps.batch_size[0]), index=index,
+                    env_config=OmegaConf.to_container(cfg, resolve=True) if OmegaConf.is_config(cfg) else cfg,
+                    sha256={_key(k): _digest(steps[k]) for k in STEP_KEYS})
+        (tmp / EPISODE).write_text(json.dumps(meta, indent=1))
+        tmp.rename(final)
+        return final
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+class DemoDataset:
+    def __init__(self, path: str | Path, layout: Layout | None = None):
+        self.path = Path(path)
+        if not (self.path / INFO).is_file():
+            raise DatasetError(f"{self.path} is not a demonstration dataset (no {INFO}); "
+                               "record one with `python scripts/record_demos.py`")
+        try:
+            self.info = json.loads((self.path / INFO).read_text())
+        except json.JSONDecodeError as err:
+            raise DatasetError(f"{self.path / INFO} is corrupt: {err}") from None
+        if self.info.get("format_version") != FORMAT_VERSION:
+            raise DatasetError(f"{self.path}: format_version {self.info.get('format_version')}, expected {FORMAT_VERSION}")
+        if layout is not None:
+            check_layout(self.info["layout"], layout, self.path)
+        self.episodes = sorted(p for p in (self.path / "episodes").iterdir() if p.name.isdigit())
+        if not self.episodes:
+            raise DatasetError(f"{self.path} has no complete episode")
+
+    @property
+    def task(self) -> str:
+        return self.info["task"]
+
+    def meta(self, i: int) -> dict:
+        return json.loads((self.episodes[i] / EPISODE).read_text())
+
+    def episode(self, i: int) -> TensorDict:
+        folder = self.episodes[i]
+        try:
+            meta = json.loads((folder / EPISODE).read_text())
+            td = TensorDict.load_memmap(folder)
+        except Exception as err:  # noqa: BLE001 - any read failure means a corrupt episode
+            raise DatasetError(f"episode {folder} cannot be read: {err}") from err
+        for k in STEP_KEYS:
+            if k not in td.keys(include_nested=True):
+                raise DatasetError(f"episode {folder}: field {_key(k)!r} is missing")
+            if td[k].shape[0] != meta["steps"] or _digest(td[k]) != meta["sha256"][_key(k)]:
+                raise DatasetError(f"episode {folder}: field {_key(k)!r} is truncated or corrupt")
+        return td
+
+    def __len__(self) -> int:
+        return len(self.episodes)
+
+    def transitions(self) -> TensorDict:
+        """All steps of all episodes, with ``episode`` and ``step`` indices."""
+        parts = []
+        for i in range(len(self)):
+            td = self.episode(i).to_tensordict()
+            n = td.batch_size[0]
+            td["episode"] = torch.full((n,), i, dtype=torch.long)
+            td["step"] = torch.arange(n)
+            parts.append(td)
+        return torch.cat(parts)
+
+
+def check_layout(stored: dict, layout: Layout, where) -> None:
+    if stored != layout.to_dict():
+        raise DatasetError(
+            f"{where}: observation layout {stored.get('name')} {stored.get('fields')} does not match "
+            f"the env's {layout.name} {layout.to_dict()['fields']}"
+        )
+
+
+def demo_buffer(dataset: DemoDataset, batch_size: int) -> TensorDictReplayBuffer:
+    """A replay buffer of expert transitions, sampled uniformly (GAIL and BC both use it)."""
+    data = dataset.transitions()
+    buffer = TensorDictReplayBuffer(
+        storage=LazyTensorStorage(data.batch_size[0]), sampler=RandomSampler(), batch_size=batch_size
+    )
+    buffer.extend(data)
+    return buffer
