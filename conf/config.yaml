@@ -4,6 +4,10 @@ defaults:
   - task: grasp
   - stage: fixed_height
   - env: default
+  - algo: ppo_gail_bc
+  - collector: default
+  - logger: csv
+  - preset: default
   - _self_
 
 seed: 0

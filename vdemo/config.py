@@ -82,6 +82,15 @@ class EnvConfig:
 
 
 @dataclass
+class PhaseConfig:
+    name: str = MISSING
+    frames: int = 20_000_000  # paper: 20 M steps per phase (a preset may scale it)
+    lr: float = 2.5e-4
+    gail: bool = True
+    bc: bool = False
+
+
+@dataclass
 class TaskConfig:
     name: str = MISSING
     max_steps: int = 400
@@ -101,12 +110,86 @@ class TaskConfig:
     zone_max_height: float = 0.15  # m above the table
     upright_max_deg: float = 10.0
     grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
+    # task-specific training: phases (and start) that replace a stage's for this task
+    stage_phases: dict[str, list[PhaseConfig]] = field(default_factory=dict)
+    stage_init_from: dict[str, str | None] = field(default_factory=dict)
+    grasp_policy: str | None = None  # place: checkpoint whose successful grasps start episodes
+
+
+@dataclass
+class LessonConfig:
+    """ML-Agents-style lesson: env parameters, and when to move on to the next one."""
+
+    object_height: list[float] = field(default_factory=lambda: [0.08, 0.08])
+    success_threshold: float = 0.9  # success over the last ``min_episodes`` episodes
+    min_episodes: int = 200
 
 
 @dataclass
 class StageConfig:
     name: str = MISSING
     object_height: list[float] = field(default_factory=lambda: [0.08, 0.08])
+    phases: list[PhaseConfig] = field(default_factory=list)
+    lessons: list[LessonConfig] = field(default_factory=list)  # empty: object_height throughout
+    init_from: str | None = None  # "latest:<task>/<stage>", a checkpoint path, or null
+
+
+@dataclass
+class PPOConfig:
+    # ML-Agents defaults (trainer_settings.py), which the paper kept for what it does not name
+    clip: float = 0.2  # epsilon, decayed linearly ...
+    clip_final: float = 0.1  # ... to this
+    entropy: float = 5e-3  # beta, decayed linearly to entropy_final
+    entropy_final: float = 1e-5
+    gamma: float = 0.99
+    lmbda: float = 0.95
+    epochs: int = 3
+    minibatch: int = 512  # paper
+    critic_coeff: float = 0.5  # value loss 0.5 x MSE
+    lr_final: float = 1e-10  # linear learning-rate decay to ~0
+    hidden: list[int] = field(default_factory=lambda: [512, 512, 512])  # paper: 3 x 512
+
+
+@dataclass
+class GAILConfig:
+    strength: float = 0.025  # paper
+    lr: float = 3e-4  # ML-Agents default
+    hidden: list[int] = field(default_factory=lambda: [128, 128])
+    gp_lambda: float = 10.0  # ML-Agents gradient penalty weight
+
+
+@dataclass
+class BCConfig:
+    strength: float = 0.125  # paper; decayed linearly to 0 over the phase
+    minibatch: int = 512
+    batches_per_update: int = 0  # 0: one pass over the demonstrations per PPO update
+
+
+@dataclass
+class AlgoConfig:
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    gail: GAILConfig = field(default_factory=GAILConfig)
+    bc: BCConfig = field(default_factory=BCConfig)
+    demos: str | None = None  # default: data/demos/<task>_scripted
+
+
+@dataclass
+class CollectorConfig:
+    num_envs: int = 16  # environments stepped together in the training process
+    frames_per_batch: int = 64_000  # paper's buffer size: frames per PPO update
+    max_grad_norm: float = 0.0  # 0: no clipping (ML-Agents does not clip)
+
+
+@dataclass
+class LoggerConfig:
+    progress: bool = True
+    checkpoint_every: int = 1  # updates between checkpoints
+
+
+@dataclass
+class PresetConfig:
+    name: str = "default"
+    phase_frames: int | None = None  # frames of every phase; None: each phase's own frames
 
 
 @dataclass
@@ -147,6 +230,12 @@ class VdemoConfig:
     env: EnvConfig = MISSING
     render: RenderConfig = field(default_factory=RenderConfig)
     demos: DemosConfig = field(default_factory=DemosConfig)
+    algo: AlgoConfig = field(default_factory=AlgoConfig)
+    collector: CollectorConfig = field(default_factory=CollectorConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    preset: PresetConfig = field(default_factory=PresetConfig)
+    resume: bool = False
+    init_from: str | None = None  # overrides stage.init_from
     seed: int = 0
     num_envs: int = 1
 
@@ -157,6 +246,10 @@ def register_configs() -> None:
     cs.store(group="task", name="task_schema", node=TaskConfig)
     cs.store(group="stage", name="stage_schema", node=StageConfig)
     cs.store(group="env", name="env_schema", node=EnvConfig)
+    cs.store(group="algo", name="algo_schema", node=AlgoConfig)
+    cs.store(group="collector", name="collector_schema", node=CollectorConfig)
+    cs.store(group="logger", name="logger_schema", node=LoggerConfig)
+    cs.store(group="preset", name="preset_schema", node=PresetConfig)
 
 
 def load_config(overrides: list[str] | None = None, config_name: str = "config") -> DictConfig:
@@ -168,6 +261,18 @@ def load_config(overrides: list[str] | None = None, config_name: str = "config")
         cfg = compose(config_name=config_name, overrides=list(overrides or []))
     validate(cfg)
     return cfg
+
+
+def stage_plan(cfg) -> tuple[list, str | None]:
+    """(phases, init_from) of the configured stage for the configured task."""
+    name = cfg.stage.name
+    phases = cfg.task.stage_phases.get(name, cfg.stage.phases)
+    init_from = cfg.task.stage_init_from[name] if name in cfg.task.stage_init_from else cfg.stage.init_from
+    if cfg.init_from is not None:
+        init_from = cfg.init_from
+    if len(phases) == 0:
+        raise ConfigError(f"stage {name} has no phases for task {cfg.task.name}")
+    return list(phases), init_from
 
 
 def config_from_dict(data: dict) -> DictConfig:
@@ -240,3 +345,9 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"demos.operator={cfg.demos.operator!r}: choose scripted, keyboard or spacemouse")
     _range(cfg, "demos.n", 1, None)
     _range(cfg, "demos.top_fraction", 0.0, 1.0)
+    _range(cfg, "collector.num_envs", 1, None)
+    _range(cfg, "collector.frames_per_batch", 1, None)
+    _range(cfg, "algo.ppo.minibatch", 1, None)
+    _range(cfg, "algo.ppo.epochs", 1, None)
+    if cfg.preset.phase_frames is not None:
+        _range(cfg, "preset.phase_frames", 1, None)

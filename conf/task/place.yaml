@@ -12,3 +12,12 @@ zone_radius: 0.02
 zone_tolerance: 0.01
 upright_max_deg: 10.0
 grasp_states: data/grasp_states/scripted
+# Place trains on random heights from the start (paper §4.7): phase 1 PPO+GAIL+BC, phase 2
+# PPO+GAIL, from end states of the trained grasp policy, not from a grasp checkpoint.
+stage_phases:
+  random_height:
+    - {name: ppo_gail_bc, frames: 20000000, lr: 2.5e-4, gail: true, bc: true}
+    - {name: ppo_gail_1, frames: 20000000, lr: 5.0e-5, gail: true, bc: false}
+stage_init_from:
+  random_height: null
+grasp_policy: latest:grasp/random_height   # whose successful grasps give the starts

@@ -156,9 +156,12 @@ def check_layout(stored: dict, layout: Layout, where) -> None:
         )
 
 
-def demo_buffer(dataset: DemoDataset, batch_size: int) -> TensorDictReplayBuffer:
-    """A replay buffer of expert transitions, sampled uniformly (GAIL and BC both use it)."""
+def demo_buffer(dataset: DemoDataset, batch_size: int, transform=None) -> TensorDictReplayBuffer:
+    """A replay buffer of expert transitions, sampled uniformly (GAIL and BC both use it).
+    ``transform`` maps the transitions once before storing (e.g. into policy action space)."""
     data = dataset.transitions()
+    if transform is not None:
+        data = transform(data)
     buffer = TensorDictReplayBuffer(
         storage=LazyTensorStorage(data.batch_size[0]), sampler=RandomSampler(), batch_size=batch_size
     )

@@ -1,0 +1,4 @@
+# metrics.csv (pandas) per run, tqdm progress bar, checkpoint after every update.
+defaults:
+  - logger_schema
+  - _self_

@@ -1,0 +1,69 @@
+"""PPO + GAIL + BC from TorchRL loss modules, configured as ML-Agents runs them.
+
+- ``ClipPPOLoss``: 0.5 x MSE value loss with value clipping; advantages are standardised over
+  the whole buffer before minibatching (``normalize_advantage=False`` here).
+- ``GAILLoss``: discriminator on observations only (ML-Agents ``use_actions: false``). TorchRL's
+  gradient penalty also differentiates with respect to the action, so the discriminator takes
+  the action with weight zero (``NormedMLP``): the penalty is then the observation gradient's.
+- ``BCLoss``: MSE between the policy mean and the expert move, and binary cross-entropy on
+  the grip logit; run as its own optimiser step after each PPO update, as ML-Agents does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+from tensordict.nn import TensorDictModule
+from torchrl.objectives import BCLoss, ClipPPOLoss, GAILLoss
+from torchrl.objectives.value import GAE
+
+from vdemo.objectives.models import GRIP, MOVE, MeanAction
+
+GAIL_EPS = 1e-7
+
+
+@dataclass
+class Losses:
+    ppo: ClipPPOLoss
+    gae: GAE
+    gail: GAILLoss
+    bc_move: BCLoss
+    bc_grip: BCLoss
+
+
+def make_losses(actor, critic, discriminator, algo) -> Losses:
+    ppo = ClipPPOLoss(
+        actor, critic, clip_epsilon=algo.ppo.clip, entropy_coeff=algo.ppo.entropy,
+        critic_coeff=algo.ppo.critic_coeff, loss_critic_type="l2", normalize_advantage=False,
+        clip_value=True,
+    )
+    gae = GAE(gamma=algo.ppo.gamma, lmbda=algo.ppo.lmbda, value_network=critic, average_gae=False)
+    gail = GAILLoss(discriminator, use_grad_penalty=True, gp_lambda=algo.gail.gp_lambda)
+    gail.set_keys(expert_observation="observation", expert_action="gail_action",
+                  collector_observation="collector_observation", collector_action="collector_action")
+    policy_net = actor.module[0].module
+    head = TensorDictModule(MeanAction(policy_net), in_keys=["observation"], out_keys=[MOVE, GRIP])
+    bc_move = BCLoss(head, loss_function="mse")
+    bc_move.set_keys(action=MOVE)
+    bc_grip = BCLoss(head, loss_function=F.binary_cross_entropy_with_logits)
+    bc_grip.set_keys(action=GRIP)
+    return Losses(ppo, gae, gail, bc_move, bc_grip)
+
+
+def gail_action(td) -> torch.Tensor:
+    return torch.cat([td.get(MOVE), td.get(GRIP)], dim=-1)
+
+
+@torch.no_grad()
+def gail_reward(discriminator, norm, observation: torch.Tensor, strength: float) -> torch.Tensor:
+    """ML-Agents' GAIL reward: -log(1 - D(s)) times the strength."""
+    d = discriminator.module(norm(observation), torch.zeros(*observation.shape[:-1], 8))
+    return -torch.log(1.0 - d + GAIL_EPS) * strength
+
+
+def linear(start: float, end: float, progress: float) -> float:
+    """ML-Agents' linear schedule: start at progress 0, end at progress 1."""
+    p = min(max(progress, 0.0), 1.0)
+    return start + (end - start) * p

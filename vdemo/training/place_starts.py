@@ -1,0 +1,52 @@
+"""Place-task starts from the trained grasp policy (paper §4.6): run it deterministically in
+the grasp env and keep the end states of its successful grasps."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+from tensordict.nn import InteractionType, set_interaction_type
+from torchrl.envs.utils import step_mdp
+
+from vdemo.config import ConfigError, load_config, repo_path
+from vdemo.envs.grasp_states import load_grasp_states, record_grasp_state, save_grasp_states
+from vdemo.training import checkpoint as ckpt
+from vdemo.training.policy import load_policy, policy_env
+
+
+def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_episodes: int | None = None):
+    env = policy_env(grasp_cfg)
+    records, episodes = [], 0
+    limit = max_episodes or 4 * n
+    while len(records) < n and episodes < limit:
+        env.set_seed(seed + episodes)
+        td = env.reset()
+        episodes += 1
+        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+            while True:
+                td = env.step(policy(td))
+                if td["next", "done"].item():
+                    break
+                td = step_mdp(td)
+        if td["next", "success"].item():
+            records.append(record_grasp_state(env.base_env.dm_physics))
+    return records, episodes
+
+
+def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
+    """The dataset place training starts from, built once per run into its folder."""
+    out = Path(run_dir) / "grasp_states"
+    if out.is_dir():
+        return load_grasp_states(out)
+    if cfg.task.grasp_policy is None:
+        return load_grasp_states(repo_path(cfg.task.grasp_states))
+    source = ckpt.resolve(cfg.task.grasp_policy)
+    policy, grasp_cfg = load_policy(source)
+    grasp_cfg = load_config(["task=grasp", "stage=random_height", f"seed={cfg.seed}"])
+    records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000)
+    if not records:
+        raise ConfigError(f"the grasp policy {source} succeeded in none of {episodes} episodes")
+    save_grasp_states(out, records, source=f"policy {source}: {len(records)} successes in {episodes} episodes")
+    print(f"place starts: {len(records)} successful grasps of {source} in {episodes} episodes")
+    return load_grasp_states(out)

@@ -1,0 +1,225 @@
+"""Run the phases of a stage: collect, add GAIL reward, GAE, PPO epochs with a discriminator
+step per minibatch, then a BC step; log, checkpoint, switch lessons.
+
+Reads top to bottom in build order, like TorchRL's sota PPO script: env and demos, agent,
+losses, then the loop. ``resume=true`` restarts from ``checkpoint.pt`` in the run folder at
+the saved phase and update, so no update is lost or repeated.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+from omegaconf import OmegaConf
+from tensordict import TensorDict
+from torchrl.collectors import Collector
+from torchrl.envs import RewardSum, TransformedEnv
+from tqdm import tqdm
+
+from vdemo.collectors.demos import DemoDataset, demo_buffer
+from vdemo.config import repo_path, stage_plan
+from vdemo.envs.make import make_dm_env
+from vdemo.envs.vec_env import VdemoVecEnv
+from vdemo.objectives.action_scaling import NormalizedMove, env_to_policy, move_affine
+from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
+from vdemo.objectives.models import MOVE
+from vdemo.training import checkpoint as ckpt
+from vdemo.training.agent import Agent, set_lr
+
+CHECKPOINT, FINAL, METRICS = "checkpoint.pt", "final.pt", "metrics.csv"
+
+
+def make_train_env(cfg, num_envs: int, grasp_states=None):
+    envs = [make_dm_env(cfg, grasp_states=grasp_states) for _ in range(num_envs)]
+    env = TransformedEnv(VdemoVecEnv(envs, envs[0].task.layout.size))
+    env.append_transform(NormalizedMove(cfg.env.action.max_translation, cfg.env.action.max_rotation_deg))
+    env.append_transform(RewardSum(in_keys=["reward"], out_keys=["episode_reward"]))
+    return env
+
+
+def load_demos(cfg, layout):
+    path = repo_path(cfg.algo.demos or f"data/demos/{cfg.task.name}_scripted")
+    data = DemoDataset(path, layout)
+    scale, offset = move_affine(cfg.env.action.max_translation, cfg.env.action.max_rotation_deg)
+
+    def to_policy_space(td):  # the demos' moves as the policy writes them
+        td.set(MOVE, env_to_policy(td.get(MOVE), scale, offset))
+        return td
+
+    buffer = demo_buffer(data, cfg.algo.bc.minibatch, transform=to_policy_space)
+    return buffer, len(buffer)
+
+
+def set_lesson(env, lesson) -> None:
+    for dm_env in env.base_env.dm_envs:
+        dm_env.task.cfg.stage.object_height = list(lesson.object_height)
+
+
+def train(cfg, run_dir: Path, *, grasp_states=None) -> dict:
+    run_dir = Path(run_dir)
+    phases, init_from = stage_plan(cfg)
+    torch.manual_seed(cfg.seed)
+    c, algo = cfg.collector, cfg.algo
+    env = make_train_env(cfg, c.num_envs, grasp_states)
+    env.set_seed(cfg.seed)
+    layout = env.base_env.dm_envs[0].task.layout
+    demos, n_demo = load_demos(cfg, layout)
+    agent = Agent(layout.size, algo)
+    losses = make_losses(agent.actor, agent.critic, agent.discriminator, algo)
+
+    state = {"phase": 0, "update": 0, "phase_frames": 0, "lesson": 0}
+    rows: list[dict] = []
+    if cfg.resume and (run_dir / CHECKPOINT).is_file():
+        saved = ckpt.load(run_dir / CHECKPOINT)
+        agent.load_state_dict(saved["agent"])
+        state = saved["state"]
+        rows = pd.read_csv(run_dir / METRICS).to_dict("records")[: state["update"]] if (run_dir / METRICS).is_file() else []
+        torch.set_rng_state(saved["torch_rng"])
+        print(f"resumed at phase {state['phase']} update {state['update']} ({state['phase_frames']} frames into it)")
+    elif init_from is not None:
+        source = ckpt.resolve(init_from)
+        agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
+        print(f"initialised from {source}")
+    lessons = list(cfg.stage.lessons)
+    if lessons:
+        set_lesson(env, lessons[state["lesson"]])
+    outcomes: deque = deque(maxlen=max([lesson.min_episodes for lesson in lessons] + [100]))
+    t_start = time.perf_counter()
+    for phase_index in range(state["phase"], len(phases)):
+        phase = phases[phase_index]
+        total = cfg.preset.phase_frames or phase.frames
+        fpb = min(c.frames_per_batch, total)
+        fpb -= fpb % c.num_envs
+        remaining = total - state["phase_frames"]
+        if remaining <= 0:
+            continue
+        collector = Collector(env, agent.actor, frames_per_batch=fpb, total_frames=remaining,
+                              auto_register_policy_transforms=False)
+        bar = tqdm(total=total, initial=state["phase_frames"], desc=f"{cfg.task.name}/{cfg.stage.name} {phase.name}",
+                   unit="frame", disable=not cfg.logger.progress)
+        t_collect = time.perf_counter()
+        for batch in collector:
+            collect_s = time.perf_counter() - t_collect
+            t_update = time.perf_counter()
+            progress = state["phase_frames"] / total
+            lr = linear(phase.lr, algo.ppo.lr_final, progress)
+            clip = linear(algo.ppo.clip, algo.ppo.clip_final, progress)
+            losses.ppo.clip_epsilon.fill_(clip)
+            losses.ppo.entropy_coeff.fill_(linear(algo.ppo.entropy, algo.ppo.entropy_final, progress))
+            set_lr(agent.optim, lr)
+            bc_weight = linear(algo.bc.strength, 0.0, progress) if phase.bc else 0.0
+
+            agent.norm.update(batch["observation"])
+            env_reward = batch["next", "reward"].clone()
+            gail_r = gail_reward(agent.discriminator, agent.norm, batch["observation"], algo.gail.strength) if phase.gail else torch.zeros_like(env_reward)
+            batch["next", "reward"] = env_reward + gail_r
+            with torch.no_grad():
+                losses.gae(batch)
+            adv = batch["advantage"]
+            batch["advantage"] = (adv - adv.mean()) / (adv.std() + 1e-8)  # over the whole buffer
+            flat = batch.reshape(-1)
+            stats = {k: [] for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy", "gail_loss", "gp_loss")}
+            for _ in range(algo.ppo.epochs):
+                for idx in torch.randperm(flat.batch_size[0]).split(algo.ppo.minibatch):
+                    mb = flat[idx]
+                    out = losses.ppo(mb)
+                    loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"]
+                    agent.optim.zero_grad()
+                    loss.backward()
+                    if c.max_grad_norm > 0:
+                        torch.nn.utils.clip_grad_norm_([*agent.policy_params(), *agent.value_params()], c.max_grad_norm)
+                    agent.optim.step()
+                    for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy"):
+                        stats[k].append(out[k].item())
+                    if phase.gail:
+                        stats_g = discriminator_step(agent, losses, mb, demos)
+                        stats["gail_loss"].append(stats_g[0])
+                        stats["gp_loss"].append(stats_g[1])
+            bc_loss = bc_step(agent, losses, demos, n_demo, algo, lr * bc_weight) if bc_weight > 0 else float("nan")
+            update_s = time.perf_counter() - t_update
+
+            done = batch["next", "done"].squeeze(-1)
+            ended_success = batch["next", "success"].squeeze(-1)[done]
+            ended_reward = batch["next", "episode_reward"].squeeze(-1)[done]
+            outcomes.extend(ended_success.tolist())
+            frames = flat.batch_size[0]
+            state["phase_frames"] += frames
+            state["update"] += 1
+            rows.append(dict(
+                update=state["update"], phase=phase.name, phase_index=phase_index,
+                frames=state["phase_frames"], wall_time=time.perf_counter() - t_start,
+                episodes=int(done.sum()), episode_reward=float(ended_reward.mean()) if done.any() else float("nan"),
+                success_rate=float(ended_success.float().mean()) if done.any() else float("nan"),
+                success_recent=float(np.mean(outcomes)) if outcomes else float("nan"),
+                **{k: float(np.mean(v)) if v else float("nan") for k, v in stats.items()},
+                bc_loss=bc_loss, bc_weight=bc_weight, gail_reward=float(gail_r.mean()),
+                env_reward=float(env_reward.mean()), lr=lr, clip=clip, lesson=state["lesson"],
+                collect_fps=frames / max(collect_s, 1e-9), update_fps=frames / max(update_s, 1e-9),
+            ))
+            if lessons and state["lesson"] + 1 < len(lessons):
+                current = lessons[state["lesson"]]
+                if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
+                    state["lesson"] += 1
+                    set_lesson(env, lessons[state["lesson"]])
+                    outcomes.clear()
+            bar.update(frames)
+            bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
+            if state["update"] % cfg.logger.checkpoint_every == 0:
+                write_metrics(rows, run_dir)
+                ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
+                                  "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+            t_collect = time.perf_counter()
+        bar.close()
+        collector.shutdown()
+        ckpt.save_atomic({"agent": agent.state_dict(), "config": OmegaConf.to_container(cfg, resolve=True)},
+                         run_dir / f"phase{phase_index}_{phase.name}.pt")
+        state.update(phase=phase_index + 1, phase_frames=0)
+    write_metrics(rows, run_dir)
+    final = ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state),
+                              "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / FINAL)
+    ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
+                      "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+    ckpt.register_latest(cfg.task.name, cfg.stage.name, final)
+    env.close()
+    return {"final": str(final), "updates": state["update"], "rows": rows}
+
+
+def discriminator_step(agent: Agent, losses, mb, demos) -> tuple[float, float]:
+    expert = demos.sample(mb.batch_size[0])
+    with torch.no_grad():  # D sees observations through the shared normaliser
+        td = TensorDict({"observation": agent.norm(expert["observation"]),
+                         "collector_observation": agent.norm(mb["observation"])}, batch_size=mb.batch_size)
+    td["gail_action"] = gail_action(expert)
+    td["collector_action"] = gail_action(mb)
+    out = losses.gail(td)
+    agent.disc_optim.zero_grad()
+    out["loss"].backward()
+    agent.disc_optim.step()
+    return out["loss"].item(), out["gp_loss"].item()
+
+
+def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float) -> float:
+    set_lr(agent.bc_optim, lr)
+    batches = algo.bc.batches_per_update or max(1, n_demo // algo.bc.minibatch)
+    total = 0.0
+    for _ in range(batches):
+        expert = demos.sample()
+        loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
+        agent.bc_optim.zero_grad()
+        loss.backward()
+        agent.bc_optim.step()
+        total += loss.item()
+    return total / batches
+
+
+def write_metrics(rows: list[dict], run_dir: Path) -> None:
+    run_dir.mkdir(parents=True, exist_ok=True)
+    path = run_dir / METRICS
+    tmp = path.with_name(f".{path.name}.tmp")
+    pd.DataFrame(rows).to_csv(tmp, index=False)
+    tmp.replace(path)
