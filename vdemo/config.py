@@ -148,6 +148,7 @@ class PPOConfig:
     critic_coeff: float = 0.5  # value loss 0.5 x MSE
     lr_final: float = 1e-10  # linear learning-rate decay to ~0
     hidden: list[int] = field(default_factory=lambda: [512, 512, 512])  # paper: 3 x 512
+    init_log_std: float = 0.0  # ML-Agents starts the Gaussian at std 1
 
 
 @dataclass
@@ -162,7 +163,8 @@ class GAILConfig:
 class BCConfig:
     strength: float = 0.125  # paper; decayed linearly to 0 over the phase
     minibatch: int = 512
-    batches_per_update: int = 0  # 0: one pass over the demonstrations per PPO update
+    epochs: int = 3  # ML-Agents: BC num_epoch defaults to the trainer's
+    batches_per_update: int = 0  # per epoch; 0: one pass over the demonstrations
 
 
 @dataclass

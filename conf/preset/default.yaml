@@ -1,9 +1,15 @@
 # @package _global_
-# Finishes a stage on a 2-core machine in about an hour (see docs/training.md for the
-# measured frames/s this is sized from).
+# Finishes a stage on a 2-core machine in about an hour: 1 M frames per phase at the
+# ~1,400 frames/s (collection + update) measured there, 16k-frame buffers. With 20x fewer
+# frames than the paper, behavioural cloning gets the policy's full learning rate
+# (bc.strength 1.0 instead of 0.125) and the Gaussian starts at std e^-1, so the demos can
+# shape the policy within the budget; preset=paper keeps the paper's values.
 preset:
   name: default
   phase_frames: 1000000
 collector:
   num_envs: 16
   frames_per_batch: 16000
+algo:
+  ppo: {init_log_std: -1.0}
+  bc: {strength: 1.0}

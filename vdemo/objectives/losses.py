@@ -5,8 +5,10 @@
 - ``GAILLoss``: discriminator on observations only (ML-Agents ``use_actions: false``). TorchRL's
   gradient penalty also differentiates with respect to the action, so the discriminator takes
   the action with weight zero (``NormedMLP``): the penalty is then the observation gradient's.
-- ``BCLoss``: MSE between the policy mean and the expert move, and binary cross-entropy on
-  the grip logit; run as its own optimiser step after each PPO update, as ML-Agents does.
+- ``BCLoss``: MSE between a reparameterised sample of the policy's move and the expert's (as
+  ML-Agents: it also shrinks the spread), and binary cross-entropy on the grip logit; run
+  with its own optimiser (lr = policy lr x strength) for ``bc.epochs`` passes over the
+  demonstrations after each PPO update, as ML-Agents does.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from tensordict.nn import TensorDictModule
 from torchrl.objectives import BCLoss, ClipPPOLoss, GAILLoss
 from torchrl.objectives.value import GAE
 
-from vdemo.objectives.models import GRIP, MOVE, MeanAction
+from vdemo.objectives.models import GRIP, MOVE, SampledAction
 
 GAIL_EPS = 1e-7
 
@@ -44,7 +46,7 @@ def make_losses(actor, critic, discriminator, algo) -> Losses:
     gail.set_keys(expert_observation="observation", expert_action="gail_action",
                   collector_observation="collector_observation", collector_action="collector_action")
     policy_net = actor.module[0].module
-    head = TensorDictModule(MeanAction(policy_net), in_keys=["observation"], out_keys=[MOVE, GRIP])
+    head = TensorDictModule(SampledAction(policy_net), in_keys=["observation"], out_keys=[MOVE, GRIP])
     bc_move = BCLoss(head, loss_function="mse")
     bc_move.set_keys(action=MOVE)
     bc_grip = BCLoss(head, loss_function=F.binary_cross_entropy_with_logits)

@@ -71,11 +71,11 @@ class IndependentBernoulli(D.Independent):
 class PolicyNet(nn.Module):
     """obs -> (move loc, move scale, grip logit). State-independent log-std, as ML-Agents."""
 
-    def __init__(self, norm: RunningNorm, obs_size: int, hidden: list[int]):
+    def __init__(self, norm: RunningNorm, obs_size: int, hidden: list[int], init_log_std: float = 0.0):
         super().__init__()
         self.norm = norm
         self.body = MLP(in_features=obs_size, out_features=8, num_cells=list(hidden), activation_class=nn.SiLU)
-        self.log_std = nn.Parameter(torch.zeros(7))
+        self.log_std = nn.Parameter(torch.full((7,), float(init_log_std)))
 
     def forward(self, obs):
         out = self.body(self.norm(obs))
@@ -84,9 +84,9 @@ class PolicyNet(nn.Module):
         return loc, scale, out[..., 7:]
 
 
-def make_actor(norm: RunningNorm, obs_size: int, hidden) -> ProbabilisticActor:
+def make_actor(norm: RunningNorm, obs_size: int, hidden, init_log_std: float = 0.0) -> ProbabilisticActor:
     module = TensorDictModule(
-        PolicyNet(norm, obs_size, hidden), in_keys=["observation"],
+        PolicyNet(norm, obs_size, hidden, init_log_std), in_keys=["observation"],
         out_keys=[("params", "move", "loc"), ("params", "move", "scale"), ("params", "grip", "logits")],
     )
     return ProbabilisticActor(
@@ -100,16 +100,17 @@ def make_actor(norm: RunningNorm, obs_size: int, hidden) -> ProbabilisticActor:
     )
 
 
-class MeanAction(nn.Module):
-    """The policy's deterministic head: move mean and grip logit (behavioural cloning)."""
+class SampledAction(nn.Module):
+    """For behavioural cloning as ML-Agents does it: a reparameterised sample of the move
+    (so the MSE to the expert also shrinks the policy's spread) and the grip logit."""
 
     def __init__(self, policy: PolicyNet):
         super().__init__()
         self.policy = policy
 
     def forward(self, obs):
-        loc, _, logit = self.policy(obs)
-        return loc, logit
+        loc, scale, logit = self.policy(obs)
+        return loc + scale * torch.randn_like(loc), logit
 
 
 class NormedMLP(nn.Module):

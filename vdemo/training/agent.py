@@ -15,7 +15,7 @@ class Agent:
     def __init__(self, obs_size: int, algo):
         self.obs_size = obs_size
         self.norm = RunningNorm(obs_size)
-        self.actor = make_actor(self.norm, obs_size, algo.ppo.hidden)
+        self.actor = make_actor(self.norm, obs_size, algo.ppo.hidden, algo.ppo.init_log_std)
         self.critic = make_critic(self.norm, obs_size, algo.ppo.hidden)
         self.discriminator = make_discriminator(obs_size, algo.gail.hidden)
         self.policy_net = self.actor.module[0].module

@@ -205,7 +205,7 @@ def discriminator_step(agent: Agent, losses, mb, demos) -> tuple[float, float]:
 
 def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float) -> float:
     set_lr(agent.bc_optim, lr)
-    batches = algo.bc.batches_per_update or max(1, n_demo // algo.bc.minibatch)
+    batches = algo.bc.epochs * (algo.bc.batches_per_update or max(1, n_demo // algo.bc.minibatch))
     total = 0.0
     for _ in range(batches):
         expert = demos.sample()
