@@ -8,11 +8,14 @@ def run(*args):
     return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300)
 
 
-def test_train_runs_and_says_what_it_does(tmp_path):
-    out = run("scripts/train.py", "task=grasp", "stage=fixed_height", "task.max_steps=5",
-              f"hydra.run.dir={tmp_path}")
+def test_train_runs_end_to_end_with_tiny_overrides(tmp_path):
+    out = run("scripts/train.py", "task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false",
+              f"hydra.run.dir={tmp_path}", "seed=0")
     assert out.returncode == 0, out.stderr
-    assert "not implemented yet" in out.stdout and "observation (53,)" in out.stdout
+    assert "done: 6 updates" in out.stdout
+    assert (tmp_path / "final.pt").is_file() and (tmp_path / "metrics.csv").is_file()
+    plot = run("scripts/plot_training.py", str(tmp_path))
+    assert plot.returncode == 0, plot.stderr and (tmp_path / "training_curves.png").is_file()
 
 
 def test_train_rejects_a_misspelt_key(tmp_path):

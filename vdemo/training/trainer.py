@@ -60,7 +60,9 @@ def set_lesson(env, lesson) -> None:
         dm_env.task.cfg.stage.object_height = list(lesson.object_height)
 
 
-def train(cfg, run_dir: Path, *, grasp_states=None) -> dict:
+def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = None) -> dict:
+    """Train every phase of the stage; ``stop_after`` ends the run after that many updates
+    without finishing it (what a kill does; tests use it to check ``resume``)."""
     run_dir = Path(run_dir)
     phases, init_from = stage_plan(cfg)
     torch.manual_seed(cfg.seed)
@@ -173,6 +175,10 @@ def train(cfg, run_dir: Path, *, grasp_states=None) -> dict:
                 write_metrics(rows, run_dir)
                 ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
                                   "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+            if stop_after is not None and state["update"] >= stop_after:
+                collector.shutdown()
+                env.close()
+                return {"final": None, "updates": state["update"], "rows": rows}
             t_collect = time.perf_counter()
         bar.close()
         collector.shutdown()

@@ -1,0 +1,41 @@
+"""Evaluate a trained skill as the paper does: ``episodes`` per seed, mean and 95% CI over seeds.
+
+    python scripts/evaluate.py skill=grasp_and_lift episodes=200 seeds=5
+    python scripts/evaluate.py checkpoint=runs/x/final.pt episodes=50 seeds=2
+
+Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+from vdemo.config import repo_path
+from vdemo.training.evaluate import evaluate
+from vdemo.training.package import load_skill_policy
+from vdemo.training.policy import load_policy, with_task
+
+
+def main(argv: list[str]) -> None:
+    opts = OmegaConf.from_dotlist(argv)
+    if "checkpoint" in opts:
+        policy, cfg = load_policy(repo_path(opts.checkpoint))
+        out = repo_path(opts.checkpoint).parent / "evaluation.json"
+    else:
+        skill_dir = repo_path(f"skills/{opts.get('skill', 'grasp_and_lift')}")
+        policy, cfg = load_skill_policy(skill_dir)
+        out = skill_dir / "evaluation.json"
+    if cfg.task.name == "grasp":
+        cfg = with_task(cfg, grasp_types=["top", "side"])
+        cfg.stage.object_height = list(opts.get("object_height", [0.03, 0.14]))  # the full range
+    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)))
+    for kind, r in report.items():
+        print(f"{kind}: {100 * r['mean']:.1f}% +- {100 * r['ci95']:.1f} (95% CI over {r['seeds']} seeds x {r['episodes']} episodes)")
+    Path(out).write_text(json.dumps(report, indent=1))
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

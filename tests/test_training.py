@@ -1,0 +1,78 @@
+import pandas as pd
+import pytest
+import torch
+
+from vdemo.config import ConfigError, load_config
+from vdemo.training import checkpoint as ckpt
+from vdemo.training.trainer import train
+
+TINY = ["preset=tiny", "logger.progress=false"]
+
+
+def test_phases_carry_weights_normaliser_and_optimiser(tmp_path):
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY])
+    result = train(cfg, tmp_path)
+    assert result["updates"] == 6  # 3 phases x 2 updates
+    p0 = ckpt.load(tmp_path / "phase0_ppo_gail_bc.pt")["agent"]
+    p1 = ckpt.load(tmp_path / "phase1_ppo_gail_1.pt")["agent"]
+    assert p1["norm"]["count"] > p0["norm"]["count"] > 0  # statistics carried and extended
+    step = lambda a: max(s["step"].item() for s in a["optim"]["state"].values())  # noqa: E731
+    assert step(p1) == 2 * step(p0)  # the same Adam continues across phases (same steps per phase)
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    assert list(df["phase"]) == ["ppo_gail_bc"] * 2 + ["ppo_gail_1"] * 2 + ["ppo_gail_2"] * 2
+    assert df["bc_weight"].iloc[0] > 0 and (df["bc_weight"].iloc[2:] == 0).all()
+    assert {"loss_objective", "loss_critic", "gail_loss", "bc_loss", "lr", "collect_fps", "update_fps",
+            "success_rate", "episode_reward", "gail_reward"} <= set(df.columns)
+    assert df["lr"].iloc[2] == pytest.approx(5e-5)
+
+
+def test_resume_continues_from_the_saved_update(tmp_path):
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY])
+    stopped = train(cfg, tmp_path, stop_after=3)
+    assert stopped["updates"] == 3 and stopped["final"] is None
+    resumed = load_config(["task=grasp", "stage=fixed_height", *TINY, "resume=true"])
+    result = train(resumed, tmp_path)
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    assert result["updates"] == 6 and list(df["update"]) == [1, 2, 3, 4, 5, 6]
+
+
+def test_random_height_starts_from_fixed_height(tmp_path, monkeypatch):
+    monkeypatch.setattr(ckpt, "REGISTRY", str(tmp_path / "registry"))
+    with pytest.raises(ConfigError, match="no finished grasp/fixed_height run"):
+        train(load_config(["task=grasp", "stage=random_height", *TINY]), tmp_path / "b")
+    first = train(load_config(["task=grasp", "stage=fixed_height", *TINY]), tmp_path / "a")
+    second = train(load_config(["task=grasp", "stage=random_height", *TINY]), tmp_path / "b")
+    a = ckpt.load(first["final"])["agent"]["norm"]["count"]
+    b = ckpt.load(second["final"])["agent"]["norm"]["count"]
+    assert b > a  # started from the fixed_height normaliser
+
+
+def test_missing_init_checkpoint_is_an_error(tmp_path):
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY, f"init_from={tmp_path}/nothing.pt"])
+    with pytest.raises(ConfigError, match="not found"):
+        train(cfg, tmp_path)
+
+
+def test_lesson_switches_on_success(tmp_path):
+    from vdemo.training.trainer import make_train_env, set_lesson
+    from vdemo.config import LessonConfig
+
+    cfg = load_config(["task=grasp", *TINY])
+    env = make_train_env(cfg, 2)
+    set_lesson(env, LessonConfig(object_height=[0.05, 0.06]))
+    env.reset()
+    heights = [e.physics.object_size()[1] for e in env.base_env.dm_envs]
+    assert all(0.05 <= h <= 0.06 for h in heights)
+    env.close()
+
+
+def test_policy_grasp_states_feed_place(tmp_path):
+    from vdemo.training.place_starts import collect_policy_grasp_states
+    from vdemo.training.policy import load_policy
+
+    result = train(load_config(["task=grasp", *TINY]), tmp_path)
+    policy, cfg = load_policy(result["final"])
+    records, episodes = collect_policy_grasp_states(policy, load_config(["task=grasp", "task.max_steps=20"]), 1,
+                                                    max_episodes=2)
+    assert episodes == 2 and records == []  # an untrained policy does not grasp; nothing is faked
+    assert torch.isfinite(ckpt.load(result["final"])["agent"]["norm"]["mean"]).all()

@@ -1,0 +1,48 @@
+"""Success of a trained policy, per grasp type, as the paper reports it: ``episodes`` per
+seed, mean over ``seeds`` with a 95% t-interval (paper §4.7)."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from scipy import stats
+from tensordict.nn import InteractionType, set_interaction_type
+from torchrl.envs.utils import step_mdp
+
+from vdemo.training.policy import policy_env, with_task
+
+
+def run_episodes(policy, cfg, episodes: int, seed: int, grasp_states=None) -> list[bool]:
+    env = policy_env(cfg, grasp_states=grasp_states)
+    outcomes = []
+    for i in range(episodes):
+        env.set_seed(seed * 100_000 + i)
+        td = env.reset()
+        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+            while True:
+                td = env.step(policy(td))
+                if td["next", "done"].item():
+                    break
+                td = step_mdp(td)
+        outcomes.append(bool(td["next", "success"].item()))
+    return outcomes
+
+
+def t_interval(rates: list[float], confidence: float = 0.95) -> tuple[float, float]:
+    """(mean, half-width) of the t-interval over per-seed rates."""
+    rates = np.asarray(rates, float)
+    if len(rates) < 2:
+        return float(rates.mean()), float("nan")
+    half = stats.t.ppf((1 + confidence) / 2, len(rates) - 1) * rates.std(ddof=1) / np.sqrt(len(rates))
+    return float(rates.mean()), float(half)
+
+
+def evaluate(policy, cfg, episodes: int, seeds: int, grasp_states=None) -> dict:
+    kinds = list(cfg.task.grasp_types) if cfg.task.name == "grasp" else ["place"]
+    report = {}
+    for kind in kinds:
+        sub = with_task(cfg, grasp_types=[kind]) if cfg.task.name == "grasp" else cfg
+        rates = [float(np.mean(run_episodes(policy, sub, episodes, s, grasp_states))) for s in range(seeds)]
+        mean, half = t_interval(rates)
+        report[kind] = {"per_seed": rates, "mean": mean, "ci95": half, "episodes": episodes, "seeds": seeds}
+    return report

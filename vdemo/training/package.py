@@ -1,0 +1,54 @@
+"""Turn a finished run into a skill folder (weights, normaliser, config, curves, spec)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import torch
+import yaml
+from omegaconf import OmegaConf
+
+from vdemo.config import config_from_dict
+from vdemo.objectives.models import RunningNorm, make_actor
+from vdemo.planning.repository import SPEC
+from vdemo.training import checkpoint as ckpt
+
+ARTIFACTS = {"policy": "policy.pt", "normalizer": "normalizer.pt", "config": "config.yaml", "metrics": "metrics.json"}
+
+
+def package_run(run_dirs: list[Path], skill_dir: Path, metrics: dict) -> Path:
+    """``run_dirs``: the stages of this skill in training order; the last one's final weights."""
+    final = ckpt.load(Path(run_dirs[-1]) / "final.pt")
+    agent = final["agent"]
+    skill_dir.mkdir(parents=True, exist_ok=True)
+    torch.save({"obs_size": agent["obs_size"], "policy": agent["policy"],
+                "hidden": list(final["config"]["algo"]["ppo"]["hidden"])}, skill_dir / ARTIFACTS["policy"])
+    torch.save(agent["norm"], skill_dir / ARTIFACTS["normalizer"])
+    (skill_dir / ARTIFACTS["config"]).write_text(OmegaConf.to_yaml(OmegaConf.create(final["config"])))
+    for i, run in enumerate(run_dirs):
+        shutil.copy(Path(run) / "metrics.csv", skill_dir / f"metrics_{i}_{Path(run).name}.csv")
+    (skill_dir / ARTIFACTS["metrics"]).write_text(json.dumps(metrics, indent=1))
+    spec_path = skill_dir / SPEC
+    spec = yaml.safe_load(spec_path.read_text())
+    spec["implementation"].update(trained=True, artifacts=dict(ARTIFACTS))
+    spec_path.write_text(yaml.safe_dump(spec, sort_keys=False))
+    return skill_dir
+
+
+def load_skill_policy(skill_dir: Path):
+    """(actor, training config) from a packaged skill folder."""
+    skill_dir = Path(skill_dir)
+    spec = yaml.safe_load((skill_dir / SPEC).read_text())
+    impl = spec["implementation"]
+    if not impl.get("trained"):
+        raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
+    saved = torch.load(skill_dir / impl["artifacts"]["policy"], map_location="cpu")
+    cfg = config_from_dict(yaml.safe_load((skill_dir / impl["artifacts"]["config"]).read_text()))
+    norm = RunningNorm(saved["obs_size"])
+    actor = make_actor(norm, saved["obs_size"], saved["hidden"])
+    actor.module[0].module.load_state_dict(saved["policy"])
+    norm.load_state_dict(torch.load(skill_dir / impl["artifacts"]["normalizer"], map_location="cpu"))
+    actor.eval()
+    return actor, cfg
