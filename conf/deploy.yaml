@@ -1,0 +1,41 @@
+# `python scripts/deploy.py task=pick_and_place object=wine_glass mode=top seed=0`
+defaults:
+  - robot: panda
+  - task: pick_and_place      # pick_and_place | clear_and_place (its HTN domain)
+  - _self_
+
+object: cylinder              # cylinder | cube | wine_glass | water_bottle (pick_and_place)
+mode: top                     # top | lat
+obstacles: 3                  # clear_and_place
+seed: 0
+render: false
+out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)
+policy: skills                # skills: the trained skills; scripted: the scripted operator as stand-in
+skills: skills
+runtime:
+  replan: false
+  max_replans: 2
+  control_timestep: 0.05      # as in training
+  max_translation: 0.005      # M_P, as in training
+  max_rotation_deg: 1.0       # M_theta
+  move_speed: 0.01            # m per decision for predefined moves
+  reach_tolerance: 0.01
+  approach_height: 0.2        # pre-grasp hover above the table (training spawn: 0.15-0.38)
+  carry_height: 0.25
+  lift_height: 0.2            # FACTS: lift 0.2 m before carrying
+  lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
+  pick_steps: 400
+  place_steps: 400
+  release_decisions: 10
+  n_place: 10                 # place success as in training
+  zone_radius: 0.02
+  zone_tolerance: 0.01
+  upright_max_deg: 10.0
+  disposal_xy: [0.35, -0.6]   # off the table: dropped obstacles fall to the floor
+  home_xy: [0.55, 0.0]
+workspace:
+  x: [0.425, 0.651]           # authors' x 0.125-0.351 m, from a workspace origin 0.3 m ahead of the base
+  y: [-0.2, 0.2]
+  cell: 0.04
+  object_spacing: 0.1         # FACTS: objects 0.1 m apart, 0.15 m from the box
+  box_spacing: 0.15

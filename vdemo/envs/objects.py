@@ -1,0 +1,109 @@
+"""Deployment objects built with MjSpec: cylinder, cube, wine glass, water bottle.
+
+Glass and bottle are meshes of revolution: a profile r(z) turned about the z axis. The
+visual mesh is the whole surface; collision is a compound of convex pieces, one frustum
+per pair of consecutive profile rings (a frustum is convex, so MuJoCo's convex hull of each
+piece is exact), i.e. a convex decomposition by slicing. Every object reports the half
+extents of its bounding box about its body frame (origin at the base centre + half height),
+which is all the policies observe of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+SEGMENTS = 24
+OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    kind: str
+    half_extents: tuple[float, float, float]
+    mass: float
+    profile: tuple[tuple[float, float], ...] = ()  # (z from the base, radius) for revolutions
+
+
+def wine_glass_profile(scale: float) -> list[tuple[float, float]]:
+    """Foot, stem and bowl of a 0.17 m glass with a 0.04 m bowl radius, scaled."""
+    pts = [(0.0, 0.035), (0.004, 0.035), (0.008, 0.006), (0.07, 0.005), (0.085, 0.025),
+           (0.11, 0.039), (0.14, 0.040), (0.17, 0.036)]
+    return [(z * scale, r * scale) for z, r in pts]
+
+
+def water_bottle_profile(diameter: float) -> list[tuple[float, float]]:
+    """A 0.2 m bottle: body, shoulder, neck, cap."""
+    r = diameter / 2
+    pts = [(0.0, 0.92 * r), (0.005, r), (0.13, r), (0.16, 0.55 * r), (0.175, 0.32 * r), (0.2, 0.32 * r)]
+    return pts
+
+
+def sample_object(kind: str, rng: np.random.Generator, world) -> ObjectSpec:
+    mass = float(rng.uniform(*world.object_mass))
+    if kind == "cylinder":
+        r = rng.uniform(*world.object_diameter) / 2
+        h = rng.uniform(0.06, 0.12)
+        return ObjectSpec(kind, (r, r, h / 2), mass)
+    if kind == "cube":
+        e = rng.uniform(0.035, 0.04) / 2
+        return ObjectSpec(kind, (e, e, e), mass)
+    if kind == "wine_glass":
+        prof = wine_glass_profile(rng.uniform(0.8, 1.0))
+    elif kind == "water_bottle":
+        prof = water_bottle_profile(rng.uniform(0.04, 0.05))
+    else:
+        raise ValueError(f"object {kind!r} is unknown; choose one of {OBJECTS}")
+    rmax, height = max(r for _, r in prof), prof[-1][0]
+    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof))
+
+
+def _ring(z: float, r: float) -> np.ndarray:
+    a = np.linspace(0, 2 * np.pi, SEGMENTS, endpoint=False)
+    return np.stack([r * np.cos(a), r * np.sin(a), np.full(SEGMENTS, z)], axis=1)
+
+
+def revolution_mesh(profile) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and triangles of the closed surface of revolution of ``profile``."""
+    rings = [_ring(z, r) for z, r in profile]
+    verts = np.concatenate(rings + [np.array([[0, 0, profile[0][0]], [0, 0, profile[-1][0]]])])
+    faces = []
+    for i in range(len(rings) - 1):
+        for j in range(SEGMENTS):
+            a, b = i * SEGMENTS + j, i * SEGMENTS + (j + 1) % SEGMENTS
+            faces += [[a, b, b + SEGMENTS], [a, b + SEGMENTS, a + SEGMENTS]]
+    bottom, top = len(verts) - 2, len(verts) - 1
+    last = (len(rings) - 1) * SEGMENTS
+    for j in range(SEGMENTS):
+        faces.append([bottom, (j + 1) % SEGMENTS, j])
+        faces.append([top, last + j, last + (j + 1) % SEGMENTS])
+    return verts, np.array(faces)
+
+
+def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: float, rgba) -> None:
+    """A free body whose frame is at the bounding-box centre."""
+    body = spec.worldbody.add_body(name=name, pos=list(pos))
+    body.add_freejoint(name=f"{name}_free")
+    hx, hy, hz = obj.half_extents
+    fr = [friction, 0.005, 0.0001]
+    if obj.kind == "cylinder":
+        body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hx, hz, 0],
+                      mass=obj.mass, friction=fr, rgba=rgba)
+        return
+    if obj.kind == "cube":
+        body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz],
+                      mass=obj.mass, friction=fr, rgba=rgba)
+        return
+    prof = [(z - hz, r) for z, r in obj.profile]  # body frame at the box centre
+    verts, faces = revolution_mesh(prof)
+    spec.add_mesh(name=f"{name}_visual", uservert=verts.reshape(-1).tolist(), userface=faces.reshape(-1).tolist())
+    body.add_geom(name=f"{name}_visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_visual",
+                  contype=0, conaffinity=0, group=1, rgba=rgba, mass=0)
+    volumes = [np.pi * (r0**2 + r0 * r1 + r1**2) * (z1 - z0) / 3 for (z0, r0), (z1, r1) in zip(prof, prof[1:])]
+    for i, ((z0, r0), (z1, r1)) in enumerate(zip(prof, prof[1:])):
+        piece = np.concatenate([_ring(z0, r0), _ring(z1, r1)])
+        spec.add_mesh(name=f"{name}_piece{i}", uservert=piece.reshape(-1).tolist())
+        body.add_geom(name=f"{name}_piece{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_piece{i}",
+                      mass=obj.mass * volumes[i] / sum(volumes), friction=fr, rgba=[*rgba[:3], 0.0], group=3)

@@ -1,0 +1,288 @@
+"""Execute an HTN plan on a simulated arm: learned skills through the adapter, predefined
+ones as IK motions and gripper commands; after every operator, read the symbolic state from
+the live scene, check the operator's effects, and replan on a mismatch when allowed.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from vdemo.envs import geometry as geo
+from vdemo.envs.tabletop import BOX_INNER, box_floor_height
+from vdemo.planning.abstraction import BOX, DISPOSAL, Abstraction, Grid, Scene, SceneObject, abstract, restrict
+from vdemo.planning.logic import format_atom, substitute
+from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
+from vdemo.robots.adapter import SkillAdapter, SkillFrame
+
+CELLS_PREFIX = "c"
+
+
+@dataclass
+class OperatorOutcome:
+    step: str
+    success: bool
+    decisions: int
+    seconds: float
+    reason: str = ""
+
+
+@dataclass
+class EpisodeResult:
+    plan: list[str]
+    outcomes: list[OperatorOutcome] = field(default_factory=list)
+    success: bool = False
+    replans: int = 0
+    failed_operator: str = ""
+
+
+class Runtime:
+    def __init__(self, dcfg, robot, model, data, grid: Grid, objects: dict, box_xy, policies: dict,
+                 on_step=None):
+        """``objects``: name -> ObjectSpec; ``policies``: operator -> callable(observation,
+        target_pose) -> env action (8), with a ``reset(observation, target_pose)``."""
+        self.cfg, self.robot, self.model, self.data = dcfg, robot, model, data
+        self.grid, self.objects, self.box_xy, self.policies = grid, objects, tuple(box_xy), policies
+        self.robot_at = "home"
+        self.held: str | None = None
+        self.on_step = on_step
+        self.locations: dict = {}
+        self.start_z = {}
+
+    # ---- sensing ---------------------------------------------------------------------
+    def object_xyz(self, name: str) -> np.ndarray:
+        return self.data.xpos[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)].copy()
+
+    def sense(self) -> Abstraction:
+        placed, table_objects = {}, []
+        bx, by = self.box_xy
+        for name, spec in self.objects.items():
+            x, y, z = self.object_xyz(name)
+            if name == self.held:
+                table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
+            elif abs(x - bx) <= BOX_INNER[0] and abs(y - by) <= BOX_INNER[1] and z < 0.15:
+                placed[name] = BOX
+            elif z < -0.05 or self.grid.index(x, y) is None:
+                placed[name] = DISPOSAL
+            else:
+                table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
+        scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,
+                      disposal_xy=tuple(self.cfg.disposal_xy), home_xy=tuple(self.cfg.home_xy))
+        ab = abstract(scene, self.grid)
+        for name, loc in placed.items():
+            ab.facts.add(("at", name, loc))
+            ab.facts.add(("movable", name))
+            ab.objects[name] = "item"
+        self.locations = ab.locations
+        return ab
+
+    # ---- motions ---------------------------------------------------------------------
+    def _decide(self):
+        mujoco.mj_step(self.model, self.data, max(1, round(self.cfg.control_timestep / self.model.opt.timestep)))
+        if self.on_step is not None:
+            self.on_step(self)
+
+    def move_to_pose(self, pos, body_quat, max_decisions: int = 200) -> bool:
+        start, _ = self.robot.site_pose()
+        q0 = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+        dist = float(np.linalg.norm(np.asarray(pos) - start))
+        n = max(1, int(np.ceil(dist / self.cfg.move_speed)))
+        for i in range(1, max_decisions + 1):
+            a = min(i / n, 1.0)
+            p = start + a * (np.asarray(pos) - start)
+            q = _slerp(q0, np.asarray(body_quat), a)
+            self.robot.solve_ik(p, q, self.cfg.control_timestep)
+            self._decide()
+            if a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.reach_tolerance:
+                return True
+        return False
+
+    def down_quat(self):
+        return self.robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
+
+    def location_pose(self, loc: str):
+        x, y = self.locations[loc]
+        if loc == BOX:
+            return np.array([x, y, self.cfg.carry_height]), None
+        if loc in ("box_approach", DISPOSAL):
+            return np.array([x, y, self.cfg.carry_height]), None
+        return np.array([x, y, self.cfg.approach_height]), self.down_quat()
+
+    # ---- operators -------------------------------------------------------------------
+    def run_operator(self, step: tuple) -> OperatorOutcome:
+        name, args = step[0], step[1:]
+        t0 = time.perf_counter()
+        decisions = [0]
+        counter = self.on_step
+
+        def count(rt):
+            decisions[0] += 1
+            if counter is not None:
+                counter(rt)
+
+        self.on_step = count
+        try:
+            ok, reason = getattr(self, f"op_{name}", self.op_bookkeeping)(*args)
+        finally:
+            self.on_step = counter
+        return OperatorOutcome(format_atom(step), ok, decisions[0], time.perf_counter() - t0, reason)
+
+    def op_bookkeeping(self, *args):
+        return True, "symbolic"
+
+    def op_move(self, loc1: str, loc2: str):
+        if self.held is not None:  # lift before carrying (FACTS: 0.2 m)
+            pos, _ = self.robot.site_pose()
+            keep = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep)
+        pos, quat = self.location_pose(loc2)
+        if quat is None:
+            quat = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+        ok = self.move_to_pose(pos, quat)
+        self.robot_at = loc2
+        return ok, "" if ok else "target not reached (IK)"
+
+    def _frame(self, target_xy) -> SkillFrame:
+        ee = self.robot.ee_point()
+        x_axis = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+        yaw = float(np.arctan2(x_axis[1], x_axis[0]))
+        return SkillFrame(0.5 * (ee[:2] + np.asarray(target_xy)), yaw)
+
+    def _run_policy(self, op: str, adapter: SkillAdapter, done, max_steps: int):
+        policy = self.policies[op]
+        policy.reset(adapter.observation(), adapter.target_pose())
+        for _ in range(max_steps):
+            action = policy(adapter.observation(), adapter.target_pose())
+            adapter.apply(action)
+            if self.on_step is not None:
+                self.on_step(self)
+            status = done(adapter)
+            if status is not None:
+                return status
+        return False, "step limit"
+
+    def op_pickUp(self, mode: str, obj: str):
+        spec = self.objects[obj]
+        z0 = self.object_xyz(obj)[2]
+        adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
+                               grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
+                               max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
+                               control_timestep=self.cfg.control_timestep)
+
+        def done(a):
+            if a.grasped() and self.object_xyz(obj)[2] - z0 >= self.cfg.lift_success:
+                return True, ""
+            if self.object_xyz(obj)[2] < -0.05:
+                return False, "object fell off the table"
+            return None
+
+        ok, reason = self._run_policy("pickUp", adapter, done, self.cfg.pick_steps)
+        if ok:
+            self.held = obj
+        return ok, reason
+
+    def op_place(self, obj: str, loc1: str, loc2: str):
+        spec = self.objects[obj]
+        zone = np.array([*self.locations[loc2], box_floor_height()])
+        adapter = SkillAdapter(self.robot, self.model, self.data, layout="place", obj=obj, half_extents=spec.half_extents,
+                               zone_world=zone, frame=self._frame(zone[:2]),
+                               max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
+                               control_timestep=self.cfg.control_timestep)
+        count = [0]
+
+        def done(a):
+            corners = a.corners()
+            base = corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
+            d = base - a.zone
+            axis = geo.quat_to_mat(a.object_state()[1])[:, 2]
+            upright = np.rad2deg(geo.tilt_from(axis, np.array([0, 0, 1.0]))) <= self.cfg.upright_max_deg
+            inside = np.linalg.norm(d[:2]) <= self.cfg.zone_radius and abs(d[2]) <= self.cfg.zone_tolerance and upright
+            count[0] = count[0] + 1 if inside else 0
+            if count[0] >= self.cfg.n_place:
+                return True, ""
+            if not a.grasped() and not inside:
+                return False, "dropped"
+            return None
+
+        ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps)
+        self.robot_at = loc2 if ok else self.robot_at
+        return ok, reason
+
+    def op_release(self, obj: str):
+        self.robot.command_gripper(False)
+        for _ in range(self.cfg.release_decisions):
+            self._decide()
+        self.held = None
+        pos, _ = self.robot.site_pose()
+        keep = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+        self.move_to_pose(pos + np.array([0, 0, 0.08]), keep, max_decisions=40)
+        return True, ""
+
+    # ---- plans -----------------------------------------------------------------------
+    def check_effects(self, domain, step: tuple, before: set, observed: set) -> list[str]:
+        """Observable effects (holding, at of items) that the operator promised but the scene lacks."""
+        op = domain.operators.get(step[0])
+        if op is None:
+            return []
+        binding = dict(zip((v for v, _ in op.parameters), step[1:]))
+        missing = []
+        for atom in op.add:
+            fact = substitute(atom, binding)
+            if fact[0] == "holding" or (fact[0] == "at" and fact[1] != "robot" and not any(t.startswith("?") for t in fact)):
+                if fact not in observed:
+                    missing.append(format_atom(fact))
+        for atom in op.delete:
+            fact = substitute(atom, binding)
+            if fact[0] == "holding" and fact in observed:
+                missing.append("not " + format_atom(fact))
+        return missing
+
+    def execute(self, domain, tasks: list, planner: Planner | None = None) -> EpisodeResult:
+        planner = planner or Planner(domain)
+        retries = self.cfg.max_replans if self.cfg.replan else 0
+        result = None
+        for attempt in range(retries + 1):
+            ab = self.sense()
+            try:
+                plan = planner.plan(Problem(dict(ab.objects), restrict(ab, domain.predicates), tasks)).plan
+            except (NoPlan, PlanningError) as err:
+                if result is None:
+                    result = EpisodeResult([], failed_operator=f"planning: {err}")
+                break
+            if result is None:
+                result = EpisodeResult([format_atom(s) for s in plan])
+            result.replans = attempt
+            failed = False
+            for step in plan:
+                before = restrict(self.sense(), domain.predicates)
+                outcome = self.run_operator(step)
+                observed = restrict(self.sense(), domain.predicates)
+                missing = self.check_effects(domain, step, before, observed)
+                if missing and outcome.success:
+                    outcome.success, outcome.reason = False, f"effects missing: {', '.join(missing)}"
+                result.outcomes.append(outcome)
+                if not outcome.success:
+                    result.failed_operator = outcome.step
+                    failed = True
+                    break
+            if not failed:
+                result.success = True
+                result.failed_operator = ""
+                break
+        return result
+
+
+def _slerp(q0, q1, a: float) -> np.ndarray:
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    if np.dot(q0, q1) < 0:
+        q1 = -q1
+    out = np.empty(4)
+    d = np.clip(np.dot(q0, q1), -1.0, 1.0)
+    theta = np.arccos(d)
+    if theta < 1e-6:
+        return q1
+    out[:] = (np.sin((1 - a) * theta) * q0 + np.sin(a * theta) * q1) / np.sin(theta)
+    return out / np.linalg.norm(out)

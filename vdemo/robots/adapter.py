@@ -1,0 +1,112 @@
+"""Run a skill trained on the floating gripper on any configured arm, unchanged.
+
+The adapter builds the policy's observation from the live scene with the training field
+definitions (``vdemo.envs.observations``) and turns the policy's action (dP, dq, C) into a
+new end-effector target, solved by the robot's IK, and a gripper command. Positions and
+orientations are expressed in a *skill frame*: the table top (z = 0) under a reference
+point, yawed so that at the skill's start the hand looks like the training gripper
+(pointing down, closing along x). Nothing here knows which robot it drives.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from vdemo.config import GRASP_TYPES
+from vdemo.envs import geometry as geo
+from vdemo.envs.base_task import process_action
+from vdemo.envs.observations import LAYOUTS
+
+
+class SkillFrame:
+    def __init__(self, origin_xy, yaw: float):
+        self.origin = np.array([origin_xy[0], origin_xy[1], 0.0])
+        self.q = geo.axis_angle_quat([0, 0, 1], yaw)
+        self.R = geo.quat_to_mat(self.q)
+
+    def pos_in(self, p):
+        return self.R.T @ (np.asarray(p) - self.origin)
+
+    def vec_in(self, v):
+        return self.R.T @ np.asarray(v)
+
+    def quat_in(self, q):
+        return geo.quat_mul(geo.quat_conj(self.q), q)
+
+    def pos_out(self, p):
+        return self.origin + self.R @ np.asarray(p)
+
+    def quat_out(self, q):
+        return geo.quat_mul(self.q, q)
+
+
+class SkillAdapter:
+    def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
+                 zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
+                 control_timestep: float):
+        self.robot, self.model, self.data = robot, model, data
+        self.layout = LAYOUTS[layout]
+        self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj)
+        self.geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == self.body and model.geom_contype[g])
+        self.half = np.asarray(half_extents, float)
+        self.grasp_type = grasp_type
+        self.zone = None if zone_world is None else frame.pos_in(zone_world)
+        self.frame = frame
+        self.max_t, self.max_r = max_translation, np.deg2rad(max_rotation_deg)
+        self.substeps = max(1, round(control_timestep / model.opt.timestep))
+        self.dt = control_timestep
+        self.closing = False
+        self.target_pos = frame.pos_in(robot.ee_point())
+        self.target_quat = frame.quat_in(robot.train_frame_quat())
+
+    # ---- observation -----------------------------------------------------------------
+    def grasped(self) -> bool:
+        """Deployed G: closing and both finger pads touch the object (FACTS.md)."""
+        left, right = self.robot.pad_contacts(self.geoms)
+        return self.closing and left and right
+
+    def object_state(self):
+        pos = self.frame.pos_in(self.data.xpos[self.body])
+        quat = geo.canonical(self.frame.quat_in(self.data.xquat[self.body]))
+        res = np.zeros(6)
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self.body, res, 0)
+        return pos, quat, self.frame.vec_in(res[3:]), self.frame.vec_in(res[:3])
+
+    def corners(self) -> np.ndarray:
+        pos, quat, _, _ = self.object_state()
+        return geo.box_corners(pos, quat, self.half)
+
+    def observation(self) -> np.ndarray:
+        pos, quat, lin, ang = self.object_state()
+        corners = geo.box_corners(pos, quat, self.half)
+        ee = self.frame.pos_in(self.robot.ee_point())
+        hlin, hang = self.robot.hand_velocity()
+        fields = dict(object_quat=quat, object_linvel=lin, object_angvel=ang, ee_pos=ee,
+                      gripper_quat=geo.canonical(self.frame.quat_in(self.robot.train_frame_quat())),
+                      gripper_linvel=self.frame.vec_in(hlin), gripper_angvel=self.frame.vec_in(hang),
+                      grasped=[float(self.grasped())])
+        if self.layout.name == "grasp":
+            fields.update(corners_rel_ee=(corners - ee).reshape(-1), object_pos=pos,
+                          grasp_type=np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(self.grasp_type)])
+        else:
+            lowest = corners[np.argsort(corners[:, 2])[:4]]
+            fields.update(corners=corners.reshape(-1), base_to_zone=(self.zone - lowest).mean(axis=0), zone_pos=self.zone)
+        return self.layout.pack(fields)
+
+    def target_pose(self) -> np.ndarray:
+        return np.concatenate([self.target_pos, self.target_quat]).astype(np.float32)
+
+    # ---- action ----------------------------------------------------------------------
+    def apply(self, action: np.ndarray) -> float:
+        """One decision: move the target as the training env does, solve IK, step physics."""
+        dp, dq, close = process_action(action, self.max_t, self.max_r)
+        self.target_pos = self.target_pos + dp
+        q = geo.quat_mul(self.target_quat, dq)
+        self.target_quat = q / np.linalg.norm(q)
+        self.closing = close
+        self.robot.command_gripper(close)
+        err = self.robot.solve_ik(self.frame.pos_out(self.target_pos),
+                                  self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat)), self.dt)
+        mujoco.mj_step(self.model, self.data, self.substeps)
+        return err

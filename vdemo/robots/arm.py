@@ -1,0 +1,196 @@
+"""An arm + gripper from MuJoCo Menagerie, described entirely by a robot config, driven
+through mink differential IK.
+
+Nothing here names a joint, body or geom of a particular robot: everything comes from
+``conf/robot/<name>.yaml``. IK: a ``FrameTask`` on the end-effector site, a ``PostureTask``
+toward the home keyframe, configuration and velocity limits, solver ``daqp``; the arm's
+own position actuators then track the IK joint targets while MuJoCo steps the scene.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mink
+import mujoco
+import numpy as np
+
+from vdemo.envs import geometry as geo
+
+EE_SITE = "vdemo_ee"
+
+
+class RobotConfigError(ValueError):
+    """The robot config names something the Menagerie model does not have."""
+
+
+def load_robot_spec(rcfg) -> mujoco.MjSpec:
+    import mujoco_menagerie
+
+    spec = mujoco_menagerie.get(rcfg.menagerie).spec(rcfg.entry)
+    try:
+        body = spec.body(rcfg.ee_body)
+    except Exception:  # noqa: BLE001 - MjSpec raises different errors per version
+        body = None
+    if body is None:
+        raise RobotConfigError(f"robot {rcfg.name}: ee_body {rcfg.ee_body!r} is not a body of {rcfg.menagerie}/{rcfg.entry}")
+    body.add_site(name=EE_SITE, pos=list(rcfg.ee_offset), size=[0.005] * 3, group=4)
+    if rcfg.get("gravity_compensation", False):  # as the arm's own controller does
+        for b in spec.bodies:
+            b.gravcomp = 1.0
+    act = spec.actuator(rcfg.gripper_actuator)
+    if act is None:
+        raise RobotConfigError(f"robot {rcfg.name}: gripper_actuator {rcfg.gripper_actuator!r} not found")
+    if rcfg.get("gripper_gain") is not None:
+        act.gainprm[0] = rcfg.gripper_gain
+        act.biasprm[:3] = list(rcfg.gripper_bias)
+    return spec
+
+
+@dataclass
+class RobotIds:
+    arm_qpos: np.ndarray
+    arm_dofs: np.ndarray
+    arm_actuators: np.ndarray
+    gripper_actuator: int
+    ee_body: int
+    ee_site: int
+    left_pads: frozenset
+    right_pads: frozenset
+
+
+class Robot:
+    """Live handle on a robot inside a compiled scene (model + data)."""
+
+    def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec, prefix: str = ""):
+        self.cfg, self.model, self.data = rcfg, model, data
+        name = lambda n: f"{prefix}{n}"  # noqa: E731
+        self.ids = RobotIds(
+            arm_qpos=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_qposadr) for j in rcfg.arm_joints]),
+            arm_dofs=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_dofadr) for j in rcfg.arm_joints]),
+            arm_actuators=np.array([self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name(a), "arm_actuators") for a in rcfg.arm_actuators]),
+            gripper_actuator=self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name(rcfg.gripper_actuator), "gripper_actuator"),
+            ee_body=self._id(mujoco.mjtObj.mjOBJ_BODY, name(rcfg.ee_body), "ee_body"),
+            ee_site=self._id(mujoco.mjtObj.mjOBJ_SITE, name(EE_SITE), "ee_offset"),
+            left_pads=self._pads(spec, rcfg.finger_pads[0], prefix),
+            right_pads=self._pads(spec, rcfg.finger_pads[1], prefix),
+        )
+        key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, name(rcfg.home_key))
+        if key < 0:
+            raise RobotConfigError(f"robot {rcfg.name}: home_key {rcfg.home_key!r} not found")
+        self.home_key = key
+        # IK runs on the robot alone (same base pose as in the scene: the world origin), so the
+        # scene's free objects never enter the QP
+        self.ik_model = load_robot_spec(rcfg).compile()
+        ik_key = mujoco.mj_name2id(self.ik_model, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key)
+        self._q_home = self.ik_model.key_qpos[ik_key].copy()
+        self._ik_arm = np.array([self.ik_model.jnt_qposadr[mujoco.mj_name2id(self.ik_model, mujoco.mjtObj.mjOBJ_JOINT, j)]
+                                 for j in rcfg.arm_joints])
+        self.configuration = mink.Configuration(self.ik_model)
+        self.ee_task = mink.FrameTask(EE_SITE, "site", position_cost=1.0, orientation_cost=0.5, lm_damping=1e-3)
+        self.posture_task = mink.PostureTask(self.ik_model, cost=1e-2)
+        self.limits = [mink.ConfigurationLimit(self.ik_model),
+                       mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
+        self.q_target = None  # arm joint targets
+        approach, closing = np.asarray(rcfg.approach_axis, float), np.asarray(rcfg.closing_axis, float)
+        # training gripper base axes in ee_body coordinates: x = closing, z = -approach
+        z = -approach / np.linalg.norm(approach)
+        x = closing / np.linalg.norm(closing)
+        self._R_body_train = np.stack([x, np.cross(z, x), z], axis=1)
+
+    def _id(self, kind, name, field, table=None):
+        i = mujoco.mj_name2id(self.model, kind, name)
+        if i < 0:
+            raise RobotConfigError(f"robot {self.cfg.name}: {field} names {name!r}, which the model does not have")
+        return int(table[i]) if table is not None else i
+
+    def _pads(self, spec, pad_cfg, prefix) -> frozenset:
+        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"{prefix}{pad_cfg.body}")
+        if body < 0:
+            raise RobotConfigError(f"robot {self.cfg.name}: finger_pads body {pad_cfg.body!r} not found")
+        geoms = frozenset(g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == body
+                          and spec.geoms[g].classname.name.startswith(pad_cfg.class_prefix))
+        if not geoms:
+            raise RobotConfigError(f"robot {self.cfg.name}: no geom of class {pad_cfg.class_prefix}* in {pad_cfg.body}")
+        return geoms
+
+    # ---- state -----------------------------------------------------------------------
+    def reset_home(self) -> None:
+        """Arm and gripper at the home keyframe (the rest of the scene keeps its state)."""
+        key_q = self.model.key_qpos[self.home_key]
+        self.data.qpos[self.ids.arm_qpos] = key_q[self.ids.arm_qpos]
+        self.data.qvel[self.ids.arm_dofs] = 0.0
+        self.data.ctrl[self.ids.arm_actuators] = key_q[self.ids.arm_qpos]
+        self.command_gripper(False)
+        mujoco.mj_forward(self.model, self.data)
+        self.q_target = self.data.qpos[self.ids.arm_qpos].copy()
+
+    def ee_point(self) -> np.ndarray:
+        """Midpoint between the finger pads (the policy's end-effector point)."""
+        x = self.data.geom_xpos
+        left = np.mean([x[g] for g in self.ids.left_pads], axis=0)
+        right = np.mean([x[g] for g in self.ids.right_pads], axis=0)
+        return 0.5 * (left + right)
+
+    def site_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        pos = self.data.site_xpos[self.ids.ee_site].copy()
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, self.data.site_xmat[self.ids.ee_site])
+        return pos, quat
+
+    def train_frame_quat(self) -> np.ndarray:
+        """Orientation of the training gripper's base frame attached to the live hand."""
+        R = self.data.xmat[self.ids.ee_body].reshape(3, 3) @ self._R_body_train
+        q = np.empty(4)
+        mujoco.mju_mat2Quat(q, R.reshape(-1))
+        return q
+
+    def body_quat_from_train(self, q_train: np.ndarray) -> np.ndarray:
+        """ee_body orientation whose training-frame orientation is ``q_train``."""
+        R = geo.quat_to_mat(q_train) @ self._R_body_train.T
+        q = np.empty(4)
+        mujoco.mju_mat2Quat(q, R.reshape(-1))
+        return q
+
+    def hand_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        res = np.zeros(6)
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self.ids.ee_body, res, 0)
+        return res[3:], res[:3]
+
+    def pad_contacts(self, geom: int) -> tuple[bool, bool]:
+        """Whether the left and right pads touch ``geom`` (a set of object geoms)."""
+        left = right = False
+        for a, b in zip(self.data.contact.geom1.tolist(), self.data.contact.geom2.tolist()):
+            other = b if a in geom else (a if b in geom else None)
+            if other is None:
+                continue
+            left = left or other in self.ids.left_pads
+            right = right or other in self.ids.right_pads
+        return left, right
+
+    # ---- commands --------------------------------------------------------------------
+    def command_gripper(self, close: bool) -> None:
+        self.data.ctrl[self.ids.gripper_actuator] = self.cfg.gripper_closed if close else self.cfg.gripper_open
+
+    def solve_ik(self, pos: np.ndarray, body_quat: np.ndarray, dt: float, iterations: int = 3,
+                 extra_limits=()) -> float:
+        """Move the joint targets toward the EE-site pose (pos, ee_body orientation); returns
+        the remaining position error. The site is rigidly offset in the body, so the body
+        orientation is also the site's."""
+        q = self._q_home.copy()
+        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if self.q_target is None else self.q_target
+        self.configuration.update(q)
+        target = mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)), np.asarray(pos, float))
+        self.ee_task.set_target(target)
+        self.posture_task.set_target(self._q_home)
+        err = np.inf
+        for _ in range(iterations):
+            vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], dt, "daqp",
+                                damping=1e-3, limits=[*self.limits, *extra_limits])
+            self.configuration.integrate_inplace(vel, dt)
+            err = float(np.linalg.norm(self.ee_task.compute_error(self.configuration)[:3]))
+            if err < 1e-4:
+                break
+        self.q_target = self.configuration.q[self._ik_arm].copy()
+        self.data.ctrl[self.ids.arm_actuators] = self.q_target
+        return err
