@@ -27,6 +27,7 @@ runtime:
   pick_steps: 400
   place_steps: 400
   release_decisions: 10
+  release_patience: 3         # decisions without G before "dropped", as in training
   n_place: 10                 # place success as in training
   zone_radius: 0.02
   zone_tolerance: 0.01

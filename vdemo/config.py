@@ -254,13 +254,22 @@ def register_configs() -> None:
     cs.store(group="preset", name="preset_schema", node=PresetConfig)
 
 
-def load_config(overrides: list[str] | None = None, config_name: str = "config") -> DictConfig:
-    """Compose ``conf/`` with Hydra's compose API (no output folder, no logging)."""
-    from hydra import compose, initialize_config_dir
+def compose(config_name: str, overrides: list[str] | None = None) -> DictConfig:
+    """Hydra's compose API on ``conf/``; inside a running Hydra app it reuses that app's."""
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
 
     register_configs()
+    if GlobalHydra.instance().is_initialized():
+        return hydra_compose(config_name=config_name, overrides=list(overrides or []))
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name=config_name, overrides=list(overrides or []))
+        return hydra_compose(config_name=config_name, overrides=list(overrides or []))
+
+
+def load_config(overrides: list[str] | None = None, config_name: str = "config") -> DictConfig:
+    """The training config tree, composed and validated (no output folder, no logging)."""
+    cfg = compose(config_name, overrides)
     validate(cfg)
     return cfg
 

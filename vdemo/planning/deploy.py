@@ -113,7 +113,9 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     final = runtime.sense()
     target = "target" if dcfg.task.name == "pick_and_place" else "bottle"
     in_box = ("at", target, BOX) in final.facts
-    obstacles = [n for n in layout if n != target]
+    # obstacles the plan set out to remove (the blockers); cleared = those now off the table
+    planned = {step.split(", ")[1].rstrip(")") for step in result.plan if step.startswith("pickUp(top, cyl")}
+    obstacles = sorted(planned)
     cleared = sum(("at", n, "disposal") in final.facts for n in obstacles)
     return {"plan": result.plan, "outcomes": result.outcomes, "success": bool(result.success and in_box),
             "failed_operator": result.failed_operator, "replans": result.replans,
@@ -121,12 +123,9 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
 
 
 def compose_deploy_config(overrides: list[str]):
-    from hydra import compose, initialize_config_dir
+    from vdemo.config import compose
 
-    from vdemo.config import CONF_DIR
-
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="deploy", overrides=list(overrides))
+    cfg = compose("deploy", overrides)
     if cfg.task.name not in ("pick_and_place", "clear_and_place"):
         raise ValueError(f"task={cfg.task.name}: deploy runs pick_and_place or clear_and_place")
     return cfg

@@ -4,16 +4,13 @@ from __future__ import annotations
 
 from omegaconf import OmegaConf
 
-from vdemo.config import CONF_DIR, repo_path
+from vdemo.config import CONF_DIR, compose, repo_path
 from vdemo.planning.domain import Domain
 from vdemo.planning.repository import SkillRepository
 
 
 def compose_plan_config(overrides: list[str] | None = None):
-    from hydra import compose, initialize_config_dir
-
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="plan", overrides=list(overrides or []))
+    return compose("plan", overrides)
 
 
 def build_domain(domain_cfg, skills_dir) -> tuple[Domain, SkillRepository]:

@@ -191,7 +191,7 @@ class Runtime:
                                zone_world=zone, frame=self._frame(zone[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
                                control_timestep=self.cfg.control_timestep)
-        count = [0]
+        count, lost = [0], [0]
 
         def done(a):
             corners = a.corners()
@@ -203,7 +203,8 @@ class Runtime:
             count[0] = count[0] + 1 if inside else 0
             if count[0] >= self.cfg.n_place:
                 return True, ""
-            if not a.grasped() and not inside:
+            lost[0] = 0 if (a.grasped() or inside) else lost[0] + 1
+            if lost[0] >= self.cfg.release_patience:  # as in training: G lost for a few decisions
                 return False, "dropped"
             return None
 

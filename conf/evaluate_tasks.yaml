@@ -1,0 +1,13 @@
+# `python scripts/evaluate_tasks.py experiment=pick_and_place` (paper Tables 1-2) or
+# `experiment=clear_and_place` (Table 3); split with Hydra multirun, e.g.
+# `python scripts/evaluate_tasks.py -m experiment=pick_and_place objects=[cylinder],[cube]`.
+defaults:
+  - deploy
+  - _self_
+
+experiment: pick_and_place
+objects: [cylinder, wine_glass, cube, water_bottle]
+modes: [top, lat]
+obstacle_counts: [1, 2, 3, 4, 5]
+seeds: 5
+episodes: 10                  # per seed: the paper's 10 x 5

@@ -1,0 +1,121 @@
+import mujoco
+import numpy as np
+import pytest
+from omegaconf import OmegaConf
+
+from conftest import ROOT
+from vdemo.envs.objects import revolution_mesh, sample_object, water_bottle_profile
+from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+from vdemo.envs.tabletop import build_tabletop
+from vdemo.robots.adapter import SkillAdapter, SkillFrame
+from vdemo.robots.arm import Robot, RobotConfigError
+
+RCFG = OmegaConf.load(ROOT / "conf" / "robot" / "panda.yaml")
+
+
+@pytest.fixture
+def scene():
+    from vdemo.config import load_config
+
+    world = load_config([]).env.world
+    obj = sample_object("cylinder", np.random.default_rng(0), world)
+    spec = build_tabletop(RCFG, [("target", obj, (0.5, 0.05))], (0.5, -0.2))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    robot = Robot(RCFG, model, data, spec)
+    robot.reset_home()
+    return robot, model, data, obj
+
+
+def test_panda_ik_reach_converges(scene):
+    robot, model, data, _ = scene
+    goal = np.array([0.45, -0.1, 0.25])
+    down = robot.body_quat_from_train(np.array([1.0, 0, 0, 0]))
+    for _ in range(60):
+        robot.solve_ik(goal, down, 0.05)
+        mujoco.mj_step(model, data, 25)
+    pos, _ = robot.site_pose()
+    assert np.linalg.norm(pos - goal) < 0.005
+    # the hand points down: the training frame is level
+    assert abs(robot.train_frame_quat()[0]) > 0.99
+
+
+def test_finger_pads_come_from_the_config(scene):
+    robot, model, *_ = scene
+    for pads, body in ((robot.ids.left_pads, "left_finger"), (robot.ids.right_pads, "right_finger")):
+        b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        assert len(pads) == 5 and all(model.geom_bodyid[g] == b for g in pads)
+
+
+def test_adapter_observation_layouts_equal_training(scene):
+    robot, model, data, obj = scene
+    frame = SkillFrame((0.5, 0.0), 0.0)
+    grasp = SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
+                         grasp_type="top", frame=frame, max_translation=0.005, max_rotation_deg=1.0, control_timestep=0.05)
+    obs = grasp.observation()
+    assert obs.shape == (GRASP_LAYOUT.size,)
+    f = GRASP_LAYOUT.unpack(obs)
+    assert np.allclose(f["ee_pos"], frame.pos_in(robot.ee_point()), atol=1e-6)
+    assert np.allclose(f["object_pos"], [0.0, 0.05, obj.half_extents[2]], atol=3e-3)
+    assert list(f["grasp_type"]) == [1.0, 0.0] and f["grasped"][0] == 0.0
+    place = SkillAdapter(robot, model, data, layout="place", obj="target", half_extents=obj.half_extents,
+                         zone_world=np.array([0.5, -0.2, 0.01]), frame=frame, max_translation=0.005,
+                         max_rotation_deg=1.0, control_timestep=0.05)
+    assert place.observation().shape == (PLACE_LAYOUT.size,)
+    # an action moves the target exactly as in training
+    before = grasp.target_pos.copy()
+    grasp.apply(np.array([0.01, 0, 0, 1, 0, 0, 0, 0], np.float32))
+    assert np.allclose(grasp.target_pos - before, [0.005, 0, 0])
+
+
+def test_missing_frame_in_robot_config_is_a_clear_error():
+    bad = OmegaConf.merge(RCFG, {"ee_body": "flange"})
+    with pytest.raises(RobotConfigError, match="ee_body 'flange'"):
+        build_tabletop(bad, [], (0.5, -0.2))
+    spec = build_tabletop(RCFG, [], (0.5, -0.2))
+    model = spec.compile()
+    with pytest.raises(RobotConfigError, match="arm_joints"):
+        Robot(OmegaConf.merge(RCFG, {"arm_joints": ["joint1", "elbow"]}), model, mujoco.MjData(model), spec)
+
+
+def test_revolution_mesh_is_closed_and_sized():
+    prof = water_bottle_profile(0.045)
+    verts, faces = revolution_mesh(prof)
+    assert np.isclose(np.abs(verts[:, :2]).max(), 0.0225, atol=1e-6) and np.isclose(verts[:, 2].max(), 0.2)
+    edges = {}
+    for f in faces:
+        for a, b in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0])):
+            edges[frozenset((a, b))] = edges.get(frozenset((a, b)), 0) + 1
+    assert set(edges.values()) == {2}  # every edge shared by two triangles: watertight
+
+
+def test_scripted_stand_in_pick_and_place_on_the_panda():
+    from vdemo.planning.deploy import compose_deploy_config, run_episode
+
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted", "seed=0"])
+    result = run_episode(cfg)
+    assert result["plan"][1] == "pickUp(top, target)" and len(result["plan"]) == 5
+    assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+
+
+class Fumble:
+    """A pickUp stand-in that never closes the gripper."""
+
+    def reset(self, observation, target_pose):
+        pass
+
+    def __call__(self, observation, target_pose):
+        return np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32)
+
+
+def test_runtime_detects_a_failed_operator_and_replans():
+    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
+                                 "runtime.replan=true", "runtime.max_replans=1", "runtime.pick_steps=20"])
+    policies = {"pickUp": Fumble(), "place": ScriptedStandIn("place", cfg, 0)}
+    result = run_episode(cfg, policies=policies)
+    assert not result["success"] and result["failed_operator"] == "pickUp(top, target)"
+    assert result["replans"] == 1
+    picks = [o for o in result["outcomes"] if o.step.startswith("pickUp")]
+    assert len(picks) == 2 and not any(o.success for o in picks) and picks[0].reason == "step limit"

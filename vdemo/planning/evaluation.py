@@ -1,0 +1,126 @@
+"""The paper's deployment tables on our system: per-operator success of pick-and-place
+(Tables 1-2) and clear-and-place success / obstacles cleared (Table 3), with the paper's
+95% intervals (mean over seeds, t-interval)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from vdemo.planning.deploy import run_episode
+from vdemo.training.evaluate import t_interval
+
+STAGES = ("pickUp", "move", "place", "release")
+PAPER_PNP = {  # FACTS.md, whole task = release
+    ("cylinder", "top"): (100, 100, 100, 100), ("wine_glass", "top"): (100, 100, 100, 94),
+    ("cube", "top"): (100, 98, 92, 92), ("water_bottle", "top"): (86, 84, 64, 64),
+    ("cylinder", "lat"): (92, 90, 84, 84), ("wine_glass", "lat"): (94, 92, 90, 90),
+    ("cube", "lat"): (94, 94, 84, 82), ("water_bottle", "lat"): (100, 100, 92, 92),
+}
+PAPER_CAP = {1: (98, 100), 2: (94, 99), 3: (94, 94), 4: (94, 90), 5: (82, 81)}
+
+
+def stage_successes(outcomes) -> dict:
+    """pickUp, the move after it, place, release; a failure fails every later stage."""
+    steps = [o for o in outcomes if not o.step.startswith("unblock")]
+    ok, out, seen_pick = True, {}, False
+    names = []
+    for o in steps:
+        name = o.step.split("(")[0]
+        if name == "pickUp":
+            seen_pick = True
+        if seen_pick and name in STAGES and name not in out:
+            names.append(name)
+            ok = ok and o.success
+            out[name] = ok
+    for s in STAGES:
+        out.setdefault(s, False)
+    return out
+
+
+def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progress=None) -> pd.DataFrame:
+    rows = []
+    for obj in objects:
+        for mode in modes:
+            for seed in range(seeds):
+                for ep in range(episodes):
+                    cfg = dcfg.copy()
+                    cfg.task.name, cfg.object, cfg.mode, cfg.seed = "pick_and_place", obj, mode, seed * 1000 + ep
+                    r = run_episode(cfg)
+                    row = dict(object=obj, mode=mode, seed=seed, episode=ep, success=r["success"],
+                               failed=r["failed_operator"], **stage_successes(r["outcomes"]))
+                    row["release"] = row["release"] and r["success"]
+                    rows.append(row)
+                    if progress:
+                        progress(row)
+    return pd.DataFrame(rows)
+
+
+def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None) -> pd.DataFrame:
+    rows = []
+    for n in counts:
+        for seed in range(seeds):
+            for ep in range(episodes):
+                cfg = dcfg.copy()
+                cfg.task.name, cfg.obstacles, cfg.seed = "clear_and_place", n, seed * 1000 + ep
+                r = run_episode(cfg)
+                to_clear = r["obstacles"]
+                row = dict(obstacles=n, seed=seed, episode=ep, success=r["success"], failed=r["failed_operator"],
+                           blockers=to_clear, cleared=r["obstacles_cleared"] / to_clear if to_clear else 1.0,
+                           plan_length=len(r["plan"]))
+                rows.append(row)
+                if progress:
+                    progress(row)
+    return pd.DataFrame(rows)
+
+
+def ci(series_by_seed) -> str:
+    mean, half = t_interval(list(series_by_seed))
+    return f"{100 * mean:.0f} ± {100 * (0 if np.isnan(half) else half):.1f}"
+
+
+def pick_and_place_table(df: pd.DataFrame) -> str:
+    lines = ["| object | mode | pickUp | move | place | release (task) | paper (pickUp/move/place/release) |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for (obj, mode), g in df.groupby(["object", "mode"], sort=False):
+        per_seed = g.groupby("seed")[list(STAGES)].mean()
+        cells = [ci(per_seed[s]) for s in STAGES]
+        paper = "/".join(map(str, PAPER_PNP.get((obj, mode), ())))
+        lines.append(f"| {obj} | {mode} | " + " | ".join(cells) + f" | {paper} |")
+    return "\n".join(lines)
+
+
+def clear_and_place_table(df: pd.DataFrame) -> str:
+    lines = ["| obstacles | task success | obstacles cleared | paper (success / cleared) |", "| --- | --- | --- | --- |"]
+    for n, g in df.groupby("obstacles"):
+        per_seed = g.groupby("seed")[["success", "cleared"]].mean()
+        p = PAPER_CAP.get(int(n), ("?", "?"))
+        lines.append(f"| {n} | {ci(per_seed['success'])} | {ci(per_seed['cleared'])} | {p[0]} / {p[1]} |")
+    return "\n".join(lines)
+
+
+def bar_chart(df: pd.DataFrame, experiment: str, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    if experiment == "pick_and_place":
+        keys = list(df.groupby(["object", "mode"], sort=False).groups)
+        ours = [100 * df[(df.object == o) & (df["mode"] == m)]["release"].mean() for o, m in keys]
+        paper = [PAPER_PNP.get(k, (0, 0, 0, 0))[3] for k in keys]
+        labels = [f"{o}\n{m}" for o, m in keys]
+    else:
+        keys = sorted(df.obstacles.unique())
+        ours = [100 * df[df.obstacles == n]["success"].mean() for n in keys]
+        paper = [PAPER_CAP.get(int(n), (0, 0))[0] for n in keys]
+        labels = [f"{n} obstacles" for n in keys]
+    x = np.arange(len(keys))
+    ax.bar(x - 0.2, ours, 0.4, label="vdemo")
+    ax.bar(x + 0.2, paper, 0.4, label="paper")
+    ax.set_xticks(x, labels, fontsize=7)
+    ax.set_ylabel("whole-task success %")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
