@@ -49,7 +49,7 @@ class GripperTask(base.Task):
         self.target_quat = np.array([1.0, 0, 0, 0])
         self.success = False
         self.failure = ""
-        self._discount = 1.0
+        self._reward = 0.0
 
     # ---- dm_control Task API -----------------------------------------------------
     def action_spec(self, physics):
@@ -107,6 +107,22 @@ class GripperTask(base.Task):
             or not (lo[1] - margin <= oy <= hi[1] + margin)
             or oz < -0.05
         )
+
+    def check_failure(self, physics, contacts: dict, *, released: bool, object_hit: bool = False) -> None:
+        """Set ``failure`` (first reason wins) and void this step's reward if it failed."""
+        if released:
+            self.failure = "released"
+        elif contacts["gripper_table"]:
+            self.failure = "collision"
+        elif object_hit:
+            self.failure = "object_hit_table"
+        elif self.out_of_region(physics):
+            self.failure = "out_of_region"
+        if self.failure:
+            self._reward = 0.0
+
+    def get_reward(self, physics):
+        return self._reward
 
     def gripper_fields(self, physics, grasped: bool) -> dict:
         lin, ang = physics.gripper_velocity()

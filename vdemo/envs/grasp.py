@@ -70,17 +70,8 @@ class GraspTask(GripperTask):
         if valid and lifted:
             self.success = True
             self._reward += t.reward_lift
-        elif self.grasped and self._lost >= sig.release_patience:
-            self.failure = "released"
-        elif contacts["gripper_table"]:
-            self.failure = "collision"
-        elif self.out_of_region(physics):
-            self.failure = "out_of_region"
-        if self.failure:
-            self._reward = 0.0
-
-    def get_reward(self, physics):
-        return self._reward
+        else:
+            self.check_failure(physics, contacts, released=self.grasped and self._lost >= sig.release_patience)
 
     def observation_fields(self, physics):
         ee = physics.ee_pos()

@@ -97,19 +97,8 @@ class PlaceTask(GripperTask):
             self.failure = "lost_placement"
         if self.success:
             return
-        if self._lost >= sig.release_patience:
-            self.failure = "released"
-        elif contacts["gripper_table"]:
-            self.failure = "collision"
-        elif contacts["object_table"] and not placed:
-            self.failure = "object_hit_table"
-        elif self.out_of_region(physics):
-            self.failure = "out_of_region"
-        if self.failure:
-            self._reward = 0.0
-
-    def get_reward(self, physics):
-        return self._reward
+        self.check_failure(physics, contacts, released=self._lost >= sig.release_patience,
+                           object_hit=contacts["object_table"] and not placed)
 
     def observation_fields(self, physics):
         corners = physics.object_corners()

@@ -4,28 +4,14 @@ seed, mean over ``seeds`` with a 95% t-interval (paper §4.7)."""
 from __future__ import annotations
 
 import numpy as np
-import torch
 from scipy import stats
-from tensordict.nn import InteractionType, set_interaction_type
-from torchrl.envs.utils import step_mdp
 
-from vdemo.training.policy import policy_env, with_task
+from vdemo.training.policy import deterministic_episode, policy_env, with_task
 
 
 def run_episodes(policy, cfg, episodes: int, seed: int, grasp_states=None) -> list[bool]:
     env = policy_env(cfg, grasp_states=grasp_states)
-    outcomes = []
-    for i in range(episodes):
-        env.set_seed(seed * 100_000 + i)
-        td = env.reset()
-        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
-            while True:
-                td = env.step(policy(td))
-                if td["next", "done"].item():
-                    break
-                td = step_mdp(td)
-        outcomes.append(bool(td["next", "success"].item()))
-    return outcomes
+    return [bool(deterministic_episode(policy, env, seed * 100_000 + i)["success"].item()) for i in range(episodes)]
 
 
 def t_interval(rates: list[float], confidence: float = 0.95) -> tuple[float, float]:

@@ -5,14 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import torch
-from tensordict.nn import InteractionType, set_interaction_type
-from torchrl.envs.utils import step_mdp
-
 from vdemo.config import ConfigError, load_config, repo_path
 from vdemo.envs.grasp_states import load_grasp_states, record_grasp_state, save_grasp_states
 from vdemo.training import checkpoint as ckpt
-from vdemo.training.policy import load_policy, policy_env
+from vdemo.training.policy import deterministic_episode, load_policy, policy_env
 
 
 def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_episodes: int | None = None):
@@ -20,16 +16,9 @@ def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_ep
     records, episodes = [], 0
     limit = max_episodes or 4 * n
     while len(records) < n and episodes < limit:
-        env.set_seed(seed + episodes)
-        td = env.reset()
+        last = deterministic_episode(policy, env, seed + episodes)
         episodes += 1
-        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
-            while True:
-                td = env.step(policy(td))
-                if td["next", "done"].item():
-                    break
-                td = step_mdp(td)
-        if td["next", "success"].item():
+        if last["success"].item():
             records.append(record_grasp_state(env.base_env.dm_physics))
     return records, episodes
 

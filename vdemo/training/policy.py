@@ -29,6 +29,22 @@ def policy_env(cfg, *, seed: int | None = None, grasp_states=None):
     return env
 
 
+def deterministic_episode(policy, env, seed: int):
+    """One episode of the policy's deterministic action; returns the last step's ``next``."""
+    import torch
+    from tensordict.nn import InteractionType, set_interaction_type
+    from torchrl.envs.utils import step_mdp
+
+    env.set_seed(seed)
+    td = env.reset()
+    with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+        while True:
+            td = env.step(policy(td))
+            if td["next", "done"].item():
+                return td["next"]
+            td = step_mdp(td)
+
+
 def with_task(cfg, **task):
     cfg = cfg.copy()
     for k, v in task.items():
