@@ -17,8 +17,8 @@ from vdemo.envs.objects import ObjectSpec, add_object
 from vdemo.robots.arm import load_robot_spec
 
 TABLE, BOX = "table", "box"
-BOX_INNER = (0.07, 0.07)  # half sizes of the box floor
-BOX_WALL = (0.005, 0.06)  # thickness, height
+BOX_INNER = (0.12, 0.12)  # half sizes of the box floor: room for a hand that holds from the side
+BOX_WALL = (0.005, 0.02)  # thickness, height: a tray, so a side-held object's wrist clears the rim
 
 
 @dataclass
