@@ -4,7 +4,8 @@
     python scripts/evaluate_tasks.py experiment=clear_and_place       # Table 3
     python scripts/evaluate_tasks.py experiment=pick_and_place policy=scripted seeds=2 episodes=5
 
-Writes results.csv, table.md and chart.png into the Hydra run folder.
+Writes results.csv (an episode a row), operators.csv (an operator a row: step, outcome,
+decisions, seconds), table.md and chart.png into the Hydra run folder.
 """
 
 from pathlib import Path
@@ -12,6 +13,7 @@ from pathlib import Path
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
+import pandas as pd
 from tqdm import tqdm
 
 from vdemo.planning import evaluation as ev
@@ -20,25 +22,27 @@ from vdemo.planning import evaluation as ev
 @hydra.main(config_path="../conf", config_name="evaluate_tasks", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     out = Path(HydraConfig.get().runtime.output_dir)
+    operators: list[dict] = []
     if cfg.experiment == "pick_and_place":
         total = len(cfg.objects) * len(cfg.modes) * cfg.seeds * cfg.episodes
         bar = tqdm(total=total, desc="pick_and_place")
         df = ev.pick_and_place_rows(cfg, list(cfg.objects), list(cfg.modes), cfg.seeds, cfg.episodes,
-                                    progress=lambda r: bar.update())
+                                    progress=lambda r: bar.update(), operators=operators)
         table = ev.pick_and_place_table(df)
     elif cfg.experiment == "clear_and_place":
         bar = tqdm(total=len(cfg.obstacle_counts) * cfg.seeds * cfg.episodes, desc="clear_and_place")
         df = ev.clear_and_place_rows(cfg, list(cfg.obstacle_counts), cfg.seeds, cfg.episodes,
-                                     progress=lambda r: bar.update())
+                                     progress=lambda r: bar.update(), operators=operators)
         table = ev.clear_and_place_table(df)
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
     df.to_csv(out / "results.csv", index=False)
+    pd.DataFrame(operators).to_csv(out / "operators.csv", index=False)
     (out / "table.md").write_text(f"policy={cfg.policy}\n\n{table}\n")
     ev.bar_chart(df, cfg.experiment, out / "chart.png")
     print(table)
-    print(f"wrote {out}/results.csv, table.md, chart.png")
+    print(f"wrote {out}/results.csv, operators.csv, table.md, chart.png")
 
 
 if __name__ == "__main__":

@@ -36,3 +36,14 @@ def test_plan_script_prints_state_plan_and_tree():
     assert out.returncode == 0, out.stderr
     assert "initial state:" in out.stdout and "decomposition tree:" in out.stdout
     assert "release(bottle)" in out.stdout and "[m_clear]" in out.stdout
+
+
+def test_evaluate_tasks_writes_tables(tmp_path):
+    out = run("scripts/evaluate_tasks.py", "experiment=pick_and_place", "policy=scripted", "objects=[cylinder]",
+              "modes=[top]", "seeds=2", "episodes=1", f"hydra.run.dir={tmp_path}")
+    assert out.returncode == 0, out.stderr
+    import pandas as pd
+
+    ops = pd.read_csv(tmp_path / "operators.csv")
+    assert list(ops["step"].str.split("(").str[0][:5]) == ["move", "pickUp", "move", "place", "release"]
+    assert "| cylinder | top |" in (tmp_path / "table.md").read_text() and (tmp_path / "chart.png").is_file()

@@ -38,7 +38,14 @@ def stage_successes(outcomes) -> dict:
     return out
 
 
-def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progress=None) -> pd.DataFrame:
+def operator_rows(episode: dict, result: dict) -> list[dict]:
+    """One row per executed operator: what ran, whether it worked, how long it took."""
+    return [dict(**episode, order=i, step=o.step, success=o.success, decisions=o.decisions,
+                 seconds=round(o.seconds, 3), reason=o.reason, plan=" ; ".join(result["plan"]))
+            for i, o in enumerate(result["outcomes"])]
+
+
+def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progress=None, operators=None) -> pd.DataFrame:
     rows = []
     for obj in objects:
         for mode in modes:
@@ -47,6 +54,8 @@ def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progres
                     cfg = dcfg.copy()
                     cfg.task.name, cfg.object, cfg.mode, cfg.seed = "pick_and_place", obj, mode, seed * 1000 + ep
                     r = run_episode(cfg)
+                    if operators is not None:
+                        operators.extend(operator_rows(dict(object=obj, mode=mode, seed=seed, episode=ep), r))
                     row = dict(object=obj, mode=mode, seed=seed, episode=ep, success=r["success"],
                                failed=r["failed_operator"], **stage_successes(r["outcomes"]))
                     row["release"] = row["release"] and r["success"]
@@ -56,7 +65,7 @@ def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progres
     return pd.DataFrame(rows)
 
 
-def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None) -> pd.DataFrame:
+def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None, operators=None) -> pd.DataFrame:
     rows = []
     for n in counts:
         for seed in range(seeds):
@@ -64,6 +73,8 @@ def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None)
                 cfg = dcfg.copy()
                 cfg.task.name, cfg.obstacles, cfg.seed = "clear_and_place", n, seed * 1000 + ep
                 r = run_episode(cfg)
+                if operators is not None:
+                    operators.extend(operator_rows(dict(obstacles=n, seed=seed, episode=ep), r))
                 to_clear = r["obstacles"]
                 row = dict(obstacles=n, seed=seed, episode=ep, success=r["success"], failed=r["failed_operator"],
                            blockers=to_clear, cleared=r["obstacles_cleared"] / to_clear if to_clear else 1.0,
