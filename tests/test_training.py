@@ -37,7 +37,7 @@ def test_resume_continues_from_the_saved_update(tmp_path):
 
 
 def test_random_height_starts_from_fixed_height(tmp_path, monkeypatch):
-    monkeypatch.setattr(ckpt, "REGISTRY", str(tmp_path / "registry"))
+    monkeypatch.setenv("VDEMO_REGISTRY", str(tmp_path / "registry"))
     with pytest.raises(ConfigError, match="no finished grasp/fixed_height run"):
         train(load_config(["task=grasp", "stage=random_height", *TINY]), tmp_path / "b")
     first = train(load_config(["task=grasp", "stage=fixed_height", *TINY]), tmp_path / "a")

@@ -9,7 +9,11 @@ import torch
 
 from vdemo.config import ConfigError, repo_path
 
-REGISTRY = "runs/latest"
+REGISTRY = "runs/latest"  # VDEMO_REGISTRY overrides it (tests point it at a temporary folder)
+
+
+def registry_root() -> Path:
+    return repo_path(os.environ.get("VDEMO_REGISTRY", REGISTRY))
 
 
 def save_atomic(obj, path: str | Path) -> Path:
@@ -33,7 +37,7 @@ def load(path: str | Path) -> dict:
 
 
 def register_latest(task: str, stage: str, checkpoint: Path) -> None:
-    entry = repo_path(REGISTRY) / task / stage
+    entry = registry_root() / task / stage
     entry.parent.mkdir(parents=True, exist_ok=True)
     tmp = entry.with_name(f".{entry.name}.tmp")
     tmp.write_text(str(Path(checkpoint).resolve()))
@@ -45,7 +49,7 @@ def resolve(spec: str | None) -> Path | None:
     if spec is None:
         return None
     if spec.startswith("latest:"):
-        entry = repo_path(REGISTRY) / spec[len("latest:"):]
+        entry = registry_root() / spec[len("latest:"):]
         if not entry.is_file():
             raise ConfigError(
                 f"init_from={spec}: no finished {spec[7:]} run is registered ({entry} missing); "
