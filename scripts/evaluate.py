@@ -2,6 +2,7 @@
 
     python scripts/evaluate.py skill=grasp_and_lift episodes=200 seeds=5
     python scripts/evaluate.py checkpoint=runs/x/final.pt episodes=50 seeds=2
+    python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
 
 Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint).
 """
@@ -30,7 +31,13 @@ def main(argv: list[str]) -> None:
     if cfg.task.name == "grasp":
         cfg = with_task(cfg, grasp_types=["top", "side"])
         cfg.stage.object_height = list(opts.get("object_height", [0.03, 0.14]))  # the full range
-    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)))
+    states = None
+    if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
+        from vdemo.envs.grasp_states import load_grasp_states
+
+        path = repo_path(opts.get("grasp_states", "skills/place/grasp_states"))
+        states = load_grasp_states(path if path.is_dir() else repo_path(cfg.task.grasp_states))
+    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)), grasp_states=states)
     for kind, r in report.items():
         print(f"{kind}: {100 * r['mean']:.1f}% +- {100 * r['ci95']:.1f} (95% CI over {r['seeds']} seeds x {r['episodes']} episodes)")
     Path(out).write_text(json.dumps(report, indent=1))
