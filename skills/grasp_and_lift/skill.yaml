@@ -1,13 +1,30 @@
-# Learned skill (paper §4.5, §5.2.1): grasp an object top or side and lift it.
 operator:
   name: pickUp
-  parameters: {mode: grasp_mode, obj: item}
-  variables: {loc1: location, loc2: location}
-  precondition: ["not holding(?obj)", "movable(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "reachable(?loc1, ?loc2)"]
-  prec_op: ["near(?loc1, ?loc2)"]
-  add: ["holding(?obj)", "free(?loc2)"]
-  delete: ["at(?obj, ?loc2)"]
+  parameters:
+    mode: grasp_mode
+    obj: item
+  variables:
+    loc1: location
+    loc2: location
+  precondition:
+  - not holding(?obj)
+  - movable(?obj)
+  - at(robot, ?loc1)
+  - at(?obj, ?loc2)
+  - reachable(?loc1, ?loc2)
+  prec_op:
+  - near(?loc1, ?loc2)
+  add:
+  - holding(?obj)
+  - free(?loc2)
+  delete:
+  - at(?obj, ?loc2)
 implementation:
   kind: learned
-  trained: false          # no weights yet: plannable, but the runtime refuses to run it
+  trained: true
   observation_layout: grasp
+  artifacts:
+    policy: policy.pt
+    normalizer: normalizer.pt
+    config: config.yaml
+    metrics: metrics.json
