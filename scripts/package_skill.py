@@ -21,9 +21,10 @@ def main(argv: list[str]) -> None:
     stages = []
     for run in runs:
         df = pd.read_csv(run / "metrics.csv")
+        previous = 0.0  # wall_time counts from the run's start
         for (index, name), g in df.groupby(["phase_index", "phase"]):
-            stages.append(dict(run=run.name, phase=name, frames=int(g["frames"].max()),
-                               wall_time_s=float(g["wall_time"].max() - g["wall_time"].min() + g["wall_time"].iloc[0]),
+            wall, previous = float(g["wall_time"].max()) - previous, float(g["wall_time"].max())
+            stages.append(dict(run=run.name, phase=name, frames=int(g["frames"].max()), wall_time_s=wall,
                                final_success=float(g["success_recent"].iloc[-1]),
                                final_episode_reward=float(g["episode_reward"].tail(3).mean())))
     package_run(runs, skill_dir, {"phases": stages, "total_frames": sum(s["frames"] for s in stages),
