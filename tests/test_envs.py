@@ -3,7 +3,6 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from vdemo.envs import geometry as geo
 from vdemo.envs.make import build_physics, make_batched_env, make_dm_env, make_env
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 from vdemo.envs.place import PlaceTask

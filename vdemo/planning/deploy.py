@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
-from omegaconf import OmegaConf
 
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action

@@ -18,8 +18,6 @@ from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
 from vdemo.robots.adapter import SkillAdapter, SkillFrame
 
-CELLS_PREFIX = "c"
-
 
 @dataclass
 class OperatorOutcome:
@@ -223,7 +221,7 @@ class Runtime:
         return True, ""
 
     # ---- plans -----------------------------------------------------------------------
-    def check_effects(self, domain, step: tuple, before: set, observed: set) -> list[str]:
+    def check_effects(self, domain, step: tuple, observed: set) -> list[str]:
         """Observable effects (holding, at of items) that the operator promised but the scene lacks."""
         op = domain.operators.get(step[0])
         if op is None:
@@ -258,10 +256,9 @@ class Runtime:
             result.replans = attempt
             failed = False
             for step in plan:
-                before = restrict(self.sense(), domain.predicates)
                 outcome = self.run_operator(step)
                 observed = restrict(self.sense(), domain.predicates)
-                missing = self.check_effects(domain, step, before, observed)
+                missing = self.check_effects(domain, step, observed)
                 if missing and outcome.success:
                     outcome.success, outcome.reason = False, f"effects missing: {', '.join(missing)}"
                 result.outcomes.append(outcome)
