@@ -19,16 +19,11 @@ task:
   grasp_states: data/grasp_states/scripted
   stage_phases:
     random_height:
-    - name: ppo_gail_bc
-      frames: 20000000
-      lr: 0.00025
+    - name: ppo_gail_bc_2
+      frames: 600000
+      lr: 0.0001
       gail: true
       bc: true
-    - name: ppo_gail_1
-      frames: 20000000
-      lr: 5.0e-05
-      gail: true
-      bc: false
   stage_init_from:
     random_height: null
   grasp_policy: latest:grasp/random_height
@@ -156,8 +151,8 @@ logger:
   checkpoint_every: 1
 preset:
   name: default
-  phase_frames: 500000
+  phase_frames: 600000
 resume: false
-init_from: null
+init_from: runs/place_v2/phase0_ppo_gail_bc.pt
 seed: 0
 num_envs: 1
