@@ -5,16 +5,21 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import torch
+from tensordict import TensorDict
+from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
 from vdemo.config import load_config, repo_path
 from vdemo.envs.objects import sample_object
 from vdemo.envs.tabletop import build_tabletop
+from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.planning.abstraction import BOX, Grid
 from vdemo.planning.load import load_domain
 from vdemo.planning.runtime import Runtime
 from vdemo.robots.arm import Robot
+from vdemo.training.package import load_skill_policy
 
 
 class ScriptedStandIn:
@@ -35,22 +40,13 @@ class LearnedSkill:
     """A trained skill's deterministic policy, acting through the training action scaling."""
 
     def __init__(self, skill_dir):
-        from vdemo.objectives.action_scaling import move_affine
-        from vdemo.training.package import load_skill_policy
-
         self.actor, self.cfg = load_skill_policy(skill_dir)
         self.scale, self.offset = move_affine(self.cfg.env.action.max_translation, self.cfg.env.action.max_rotation_deg)
 
     def reset(self, observation, target_pose):
         pass
 
-    def __call__(self, observation, target_pose):
-        import torch
-        from tensordict import TensorDict
-        from tensordict.nn import InteractionType, set_interaction_type
-
-        from vdemo.objectives.action_scaling import policy_to_env
-
+    def __call__(self, observation, target_pose):  # once per decision: no imports in here
         td = TensorDict({"observation": torch.as_tensor(observation).float()}, [])
         with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
             td = self.actor(td)

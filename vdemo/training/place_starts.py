@@ -6,7 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from vdemo.config import ConfigError, load_config, repo_path
-from vdemo.envs.grasp_states import load_grasp_states, record_grasp_state, save_grasp_states
+from vdemo.envs.grasp_states import (
+    load_grasp_states,
+    record_grasp_state,
+    save_grasp_states,
+)
 from vdemo.training import checkpoint as ckpt
 from vdemo.training.policy import deterministic_episode, load_policy, policy_env
 
@@ -31,7 +35,7 @@ def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
     if cfg.task.grasp_policy is None:
         return load_grasp_states(repo_path(cfg.task.grasp_states))
     source = ckpt.resolve(cfg.task.grasp_policy)
-    policy, grasp_cfg = load_policy(source)
+    policy, _ = load_policy(source)  # its env: the grasp task over the full height range
     grasp_cfg = load_config(["task=grasp", "stage=random_height", f"seed={cfg.seed}"])
     records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000)
     if not records:
