@@ -29,7 +29,8 @@ runtime:
   release_decisions: 10
   release_patience: 3         # decisions without G before "dropped", as in training
   n_place: 10                 # place success as in training
-  zone_radius: 0.02
+  place_region: box           # box: object wholly on the box floor (the effect (at ?o box)); zone: as in training
+  zone_radius: 0.02           # place_region=zone: base centre within this of the box centre
   zone_tolerance: 0.01
   upright_max_deg: 10.0
   disposal_xy: [0.35, -0.6]   # off the table: dropped obstacles fall to the floor

@@ -92,10 +92,31 @@ def test_revolution_mesh_is_closed_and_sized():
 def test_scripted_stand_in_pick_and_place_on_the_panda():
     from vdemo.planning.deploy import compose_deploy_config, run_episode
 
+    from vdemo.planning.deploy import make_policies
+
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted", "seed=0"])
-    result = run_episode(cfg)
+    policies = make_policies(cfg, 0)
+    policies["place"] = FirstObservation(policies["place"])
+    result = run_episode(cfg, policies=policies)
     assert result["plan"][1] == "pickUp(top, target)" and len(result["plan"]) == 5
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+    # place starts holding the object: its first observation has G = 1, as in training
+    assert PLACE_LAYOUT.unpack(policies["place"].first)["grasped"][0] == 1.0
+
+
+class FirstObservation:
+    """Wraps a policy and keeps the first observation it was given."""
+
+    def __init__(self, policy):
+        self.policy, self.first = policy, None
+
+    def reset(self, observation, target_pose):
+        self.policy.reset(observation, target_pose)
+
+    def __call__(self, observation, target_pose):
+        if self.first is None:
+            self.first = observation.copy()
+        return self.policy(observation, target_pose)
 
 
 class Fumble:

@@ -67,3 +67,17 @@ def test_mapping_round_trip_reaches_the_controller_pose(make_cfg):
     assert geo.quat_angle(geo.quat_mul(geo.quat_conj(task.target_quat), goal.quat)) < 1e-5
     # physics followed the target: the end effector is there too
     assert np.linalg.norm(dm.physics.ee_pos() - goal.pos) < 0.003
+
+
+def test_place_shaping_pays_the_distance_closed(make_cfg):
+    """Shaping is potential-based: its sum over an episode is weight x (start - end distance)."""
+    from vdemo.envs.observations import PLACE_LAYOUT
+
+    cfg = make_cfg("task=place", "stage=random_height", "task.place_shaping=2.0")
+    ep = operator_episode(make_env(cfg), ScriptedOperator("place", seed=1), cfg, seed=1)
+    assert ep[-1]["next", "success"].item()
+    start, end = (np.linalg.norm(PLACE_LAYOUT.unpack(o.numpy())["base_to_zone"])
+                  for o in (ep[0]["observation"], ep[-1]["next", "observation"]))
+    shaping = ep["next", "reward"].sum().item() - cfg.task.reward_place * cfg.task.n_place
+    assert start > 0.15 and end < 0.03
+    assert shaping == pytest.approx(2.0 * (start - end), abs=1e-3)

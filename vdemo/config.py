@@ -108,6 +108,9 @@ class TaskConfig:
     zone_tolerance: float = 0.01  # m, vertical distance of base to zone that counts as contact
     zone_max_height: float = 0.15  # m above the table
     upright_max_deg: float = 10.0
+    # ours, not the paper's: potential-based shaping (Ng et al. 1999), weight x the decrease of
+    # the base-to-zone distance per step; 0 keeps the paper's sparse R_place
+    place_shaping: float = 0.0
     grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
     # task-specific training: phases (and start) that replace a stage's for this task
     stage_phases: dict[str, list[PhaseConfig]] = field(default_factory=dict)

@@ -83,18 +83,21 @@ def revolution_mesh(profile) -> tuple[np.ndarray, np.ndarray]:
 
 
 def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: float, rgba) -> None:
-    """A free body whose frame is at the bounding-box centre."""
+    """A free body whose frame is at the bounding-box centre. Its geoms use soft-finger
+    contacts (condim 4: torsional friction) so that a two-pad side grasp resists the object
+    pivoting about the axis between the pads, as real finger pads do; with MuJoCo's default
+    condim 3 a glass held off its centre of mass spins out of the grasp."""
     body = spec.worldbody.add_body(name=name, pos=list(pos))
     body.add_freejoint(name=f"{name}_free")
     hx, hy, hz = obj.half_extents
     fr = [friction, 0.005, 0.0001]
     if obj.kind == "cylinder":
         body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hx, hz, 0],
-                      mass=obj.mass, friction=fr, rgba=rgba)
+                      mass=obj.mass, friction=fr, condim=4, rgba=rgba)
         return
     if obj.kind == "cube":
         body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz],
-                      mass=obj.mass, friction=fr, rgba=rgba)
+                      mass=obj.mass, friction=fr, condim=4, rgba=rgba)
         return
     prof = [(z - hz, r) for z, r in obj.profile]  # body frame at the box centre
     verts, faces = revolution_mesh(prof)
@@ -106,4 +109,4 @@ def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: f
         piece = np.concatenate([_ring(z0, r0), _ring(z1, r1)])
         spec.add_mesh(name=f"{name}_piece{i}", uservert=piece.reshape(-1).tolist())
         body.add_geom(name=f"{name}_piece{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_piece{i}",
-                      mass=obj.mass * volumes[i] / sum(volumes), friction=fr, rgba=[*rgba[:3], 0.0], group=3)
+                      mass=obj.mass * volumes[i] / sum(volumes), friction=fr, condim=4, rgba=[*rgba[:3], 0.0], group=3)

@@ -6,7 +6,9 @@ region. The zone is a point ``zone_distance`` (horizontally) from the object's s
 a random height above the table, inside the object area; it is visual only. Each step in which the object's base centre
 is within ``zone_radius`` horizontally and ``zone_tolerance`` vertically of the zone while the
 object's axis is within ``upright_max_deg`` of vertical earns R_place; ``n_place`` such steps
-in a row succeed. Failures: release, gripper-table collision, the object touching the
+in a row succeed. ``place_shaping`` > 0 adds a potential-based term, weight x the step's
+decrease of the base-to-zone distance, so a policy that hovers near the zone still sees which
+way is closer (a shaping term of this form leaves the optimal policy unchanged). Failures: release, gripper-table collision, the object touching the
 table outside the zone, losing the placement once started, leaving the region.
 """
 
@@ -36,6 +38,7 @@ class PlaceTask(GripperTask):
         self.placed_steps = 0
         self._lost = 0
         self._reward = 0.0
+        self._zone_dist = 0.0
 
     def _sample_zone(self, base_center: np.ndarray) -> np.ndarray:
         """``zone_distance`` from the start horizontally, at a random height above the table."""
@@ -71,6 +74,10 @@ class PlaceTask(GripperTask):
             mujoco.mj_step(physics.model.ptr, physics.data.ptr)
         physics.set_zone(self._sample_zone(self.base_center(physics)))
         self.g_signal, self.placed_steps, self._lost, self._reward = True, 0, 0, 0.0
+        self._zone_dist = self.distance_to_zone(physics)
+
+    def distance_to_zone(self, physics) -> float:
+        return float(np.linalg.norm(self.base_center(physics) - physics.zone_pos()))
 
     @staticmethod
     def base_center(physics) -> np.ndarray:
@@ -89,7 +96,9 @@ class PlaceTask(GripperTask):
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
         self._lost = 0 if self.g_signal else self._lost + 1
         placed = self.in_zone(physics)
-        self._reward = t.reward_place if placed else 0.0
+        dist = self.distance_to_zone(physics)
+        self._reward = (t.reward_place if placed else 0.0) + t.place_shaping * (self._zone_dist - dist)
+        self._zone_dist = dist
         if placed:
             self.placed_steps += 1
             self.success = self.placed_steps >= t.n_place

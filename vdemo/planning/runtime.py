@@ -197,7 +197,7 @@ class Runtime:
             d = base - a.zone
             axis = geo.quat_to_mat(a.object_state()[1])[:, 2]
             upright = np.rad2deg(geo.tilt_from(axis, np.array([0, 0, 1.0]))) <= self.cfg.upright_max_deg
-            inside = np.linalg.norm(d[:2]) <= self.cfg.zone_radius and abs(d[2]) <= self.cfg.zone_tolerance and upright
+            inside = self._in_place_region(obj, d) and abs(d[2]) <= self.cfg.zone_tolerance and upright
             count[0] = count[0] + 1 if inside else 0
             if count[0] >= self.cfg.n_place:
                 return True, ""
@@ -209,6 +209,17 @@ class Runtime:
         ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps)
         self.robot_at = loc2 if ok else self.robot_at
         return ok, reason
+
+    def _in_place_region(self, obj: str, base_to_zone: np.ndarray) -> bool:
+        """``place_region=zone``: the base centre within ``zone_radius`` of the zone centre, as in
+        training; ``box``: the object wholly inside the box's floor area, which is what the
+        operator's effect ``(at ?o box)`` asks for."""
+        if self.cfg.place_region == "zone":
+            return bool(np.linalg.norm(base_to_zone[:2]) <= self.cfg.zone_radius)
+        if self.cfg.place_region != "box":
+            raise ValueError(f"runtime.place_region={self.cfg.place_region!r}: choose 'box' or 'zone'")
+        room = np.asarray(BOX_INNER) - max(self.objects[obj].half_extents[:2])
+        return bool(np.all(np.abs(self.object_xyz(obj)[:2] - np.asarray(self.box_xy)) <= room))
 
     def op_release(self, obj: str):
         self.robot.command_gripper(False)

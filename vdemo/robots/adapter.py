@@ -56,7 +56,7 @@ class SkillAdapter:
         self.max_t, self.max_r = max_translation, np.deg2rad(max_rotation_deg)
         self.substeps = max(1, round(control_timestep / model.opt.timestep))
         self.dt = control_timestep
-        self.closing = False
+        self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
         self.target_pos = frame.pos_in(robot.ee_point())
         self.target_quat = frame.quat_in(robot.train_frame_quat())
 
