@@ -11,9 +11,9 @@ decisions, seconds), table.md and chart.png into the Hydra run folder.
 from pathlib import Path
 
 import hydra
+import pandas as pd
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
-import pandas as pd
 from tqdm import tqdm
 
 from vdemo.planning import evaluation as ev

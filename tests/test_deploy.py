@@ -1,9 +1,9 @@
 import mujoco
 import numpy as np
 import pytest
+from conftest import ROOT
 from omegaconf import OmegaConf
 
-from conftest import ROOT
 from vdemo.envs.objects import revolution_mesh, sample_object, water_bottle_profile
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 from vdemo.envs.tabletop import build_tabletop
@@ -90,9 +90,7 @@ def test_revolution_mesh_is_closed_and_sized():
 
 
 def test_scripted_stand_in_pick_and_place_on_the_panda():
-    from vdemo.planning.deploy import compose_deploy_config, run_episode
-
-    from vdemo.planning.deploy import make_policies
+    from vdemo.planning.deploy import compose_deploy_config, make_policies, run_episode
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted", "seed=0"])
     policies = make_policies(cfg, 0)
@@ -130,7 +128,11 @@ class Fumble:
 
 
 def test_runtime_detects_a_failed_operator_and_replans():
-    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+    from vdemo.planning.deploy import (
+        ScriptedStandIn,
+        compose_deploy_config,
+        run_episode,
+    )
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
                                  "runtime.replan=true", "runtime.max_replans=1", "runtime.pick_steps=20"])

@@ -4,7 +4,12 @@ import numpy as np
 import pytest
 
 from vdemo.collectors.end_states import collect_grasp_end_states
-from vdemo.envs.grasp_states import FIELDS, GraspStatesError, load_grasp_states, save_grasp_states
+from vdemo.envs.grasp_states import (
+    FIELDS,
+    GraspStatesError,
+    load_grasp_states,
+    save_grasp_states,
+)
 from vdemo.envs.make import make_env
 
 

@@ -16,7 +16,7 @@ def test_phases_carry_weights_normaliser_and_optimiser(tmp_path):
     p0 = ckpt.load(tmp_path / "phase0_ppo_gail_bc.pt")["agent"]
     p1 = ckpt.load(tmp_path / "phase1_ppo_gail_1.pt")["agent"]
     assert p1["norm"]["count"] > p0["norm"]["count"] > 0  # statistics carried and extended
-    step = lambda a: max(s["step"].item() for s in a["optim"]["state"].values())  # noqa: E731
+    step = lambda a: max(s["step"].item() for s in a["optim"]["state"].values())
     assert step(p1) == 2 * step(p0)  # the same Adam continues across phases (same steps per phase)
     df = pd.read_csv(tmp_path / "metrics.csv")
     assert list(df["phase"]) == ["ppo_gail_bc"] * 2 + ["ppo_gail_1"] * 2 + ["ppo_gail_2"] * 2
@@ -54,8 +54,8 @@ def test_missing_init_checkpoint_is_an_error(tmp_path):
 
 
 def test_lesson_switches_on_success(tmp_path):
-    from vdemo.training.trainer import make_train_env, set_lesson
     from vdemo.config import LessonConfig
+    from vdemo.training.trainer import make_train_env, set_lesson
 
     cfg = load_config(["task=grasp", *TINY])
     env = make_train_env(cfg, 2)

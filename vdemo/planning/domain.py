@@ -9,7 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from vdemo.planning.logic import Atom, Literal, SyntaxProblem, format_atom, is_var, parse_atom, parse_literal
+from vdemo.planning.logic import (
+    Atom,
+    Literal,
+    SyntaxProblem,
+    format_atom,
+    is_var,
+    parse_atom,
+    parse_literal,
+)
 
 
 class DomainError(ValueError):
@@ -118,8 +126,8 @@ def parse_operator(name: str, spec: dict, source: str, types) -> Operator:
     unknown = set(spec) - known
     if unknown:
         raise DomainError(source, where, f"unknown field(s) {sorted(unknown)}; allowed: {sorted(known)}")
-    lits = lambda key: tuple(_parse(source, f"{where}.{key}", t, parse_literal) for t in _list(source, f"{where}.{key}", spec.get(key)))  # noqa: E731
-    atoms = lambda key: tuple(_parse(source, f"{where}.{key}", t, parse_atom) for t in _list(source, f"{where}.{key}", spec.get(key)))  # noqa: E731
+    lits = lambda key: tuple(_parse(source, f"{where}.{key}", t, parse_literal) for t in _list(source, f"{where}.{key}", spec.get(key)))
+    atoms = lambda key: tuple(_parse(source, f"{where}.{key}", t, parse_atom) for t in _list(source, f"{where}.{key}", spec.get(key)))
     return Operator(
         name=name,
         parameters=_typed(source, f"{where}.parameters", spec.get("parameters"), types),

@@ -13,7 +13,16 @@ import numpy as np
 
 from vdemo.envs import geometry as geo
 from vdemo.envs.tabletop import BOX_INNER, box_floor_height
-from vdemo.planning.abstraction import BOX, DISPOSAL, Abstraction, Grid, Scene, SceneObject, abstract, restrict
+from vdemo.planning.abstraction import (
+    BOX,
+    DISPOSAL,
+    Abstraction,
+    Grid,
+    Scene,
+    SceneObject,
+    abstract,
+    restrict,
+)
 from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
 from vdemo.robots.adapter import SkillAdapter, SkillFrame

@@ -11,7 +11,11 @@ from omegaconf import OmegaConf
 from vdemo.planning.abstraction import Abstraction, Grid
 from vdemo.planning.load import build_domain
 from vdemo.planning.planner import Planner, Problem
-from vdemo.planning.problems import clear_and_place_scene, make_problem, pick_and_place_scene
+from vdemo.planning.problems import (
+    clear_and_place_scene,
+    make_problem,
+    pick_and_place_scene,
+)
 
 
 @dataclass

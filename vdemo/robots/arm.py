@@ -64,7 +64,7 @@ class Robot:
 
     def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec, prefix: str = ""):
         self.cfg, self.model, self.data = rcfg, model, data
-        name = lambda n: f"{prefix}{n}"  # noqa: E731
+        name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(
             arm_qpos=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_qposadr) for j in rcfg.arm_joints]),
             arm_dofs=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_dofadr) for j in rcfg.arm_joints]),

@@ -8,7 +8,12 @@ from __future__ import annotations
 
 import torch
 
-from vdemo.objectives.models import RunningNorm, make_actor, make_critic, make_discriminator
+from vdemo.objectives.models import (
+    RunningNorm,
+    make_actor,
+    make_critic,
+    make_discriminator,
+)
 
 
 class Agent:

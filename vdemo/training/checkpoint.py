@@ -32,7 +32,7 @@ def load(path: str | Path) -> dict:
         raise ConfigError(f"checkpoint {path} not found")
     try:
         return torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as err:  # noqa: BLE001 - any failure means an unreadable checkpoint
+    except Exception as err:
         raise ConfigError(f"checkpoint {path} cannot be read: {err}") from err
 
 
