@@ -5,7 +5,8 @@
     python scripts/evaluate_tasks.py experiment=pick_and_place policy=scripted seeds=2 episodes=5
 
 Writes results.csv (an episode a row), operators.csv (an operator a row: step, outcome,
-decisions, seconds), table.md and chart.png into the Hydra run folder.
+decisions, seconds), table.md and chart.png into the Hydra run folder; while it runs, each
+finished episode is appended to results.partial.csv.
 """
 
 from pathlib import Path
@@ -23,21 +24,27 @@ from vdemo.planning import evaluation as ev
 def main(cfg: DictConfig) -> None:
     out = Path(HydraConfig.get().runtime.output_dir)
     operators: list[dict] = []
+    partial = out / "results.partial.csv"  # an episode a row as it ends: a killed run keeps them
+
+    def keep(row: dict) -> None:
+        pd.DataFrame([row]).to_csv(partial, mode="a", header=not partial.exists(), index=False)
+        bar.update()
     if cfg.experiment == "pick_and_place":
         total = len(cfg.objects) * len(cfg.modes) * cfg.seeds * cfg.episodes
         bar = tqdm(total=total, desc="pick_and_place")
         df = ev.pick_and_place_rows(cfg, list(cfg.objects), list(cfg.modes), cfg.seeds, cfg.episodes,
-                                    progress=lambda r: bar.update(), operators=operators)
+                                    progress=keep, operators=operators)
         table = ev.pick_and_place_table(df)
     elif cfg.experiment == "clear_and_place":
         bar = tqdm(total=len(cfg.obstacle_counts) * cfg.seeds * cfg.episodes, desc="clear_and_place")
         df = ev.clear_and_place_rows(cfg, list(cfg.obstacle_counts), cfg.seeds, cfg.episodes,
-                                     progress=lambda r: bar.update(), operators=operators)
+                                     progress=keep, operators=operators)
         table = ev.clear_and_place_table(df)
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
     df.to_csv(out / "results.csv", index=False)
+    partial.unlink(missing_ok=True)
     pd.DataFrame(operators).to_csv(out / "operators.csv", index=False)
     (out / "table.md").write_text(f"policy={cfg.policy}\n\n{table}\n")
     ev.bar_chart(df, cfg.experiment, out / "chart.png")

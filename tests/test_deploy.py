@@ -142,3 +142,34 @@ def test_runtime_detects_a_failed_operator_and_replans():
     assert result["replans"] == 1
     picks = [o for o in result["outcomes"] if o.step.startswith("pickUp")]
     assert len(picks) == 2 and not any(o.success for o in picks) and picks[0].reason == "step limit"
+
+
+def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
+    from vdemo.config import load_config
+    from vdemo.planning.abstraction import Grid
+    from vdemo.planning.runtime import Runtime
+
+    cube = sample_object("cube", np.random.default_rng(0), load_config([]).env.world)
+    cfg = OmegaConf.create({"place_region": "box", "zone_radius": 0.02})
+    rt = Runtime(cfg, None, None, None, Grid(cell=0.04, x=(0.4, 0.6), y=(-0.2, 0.2)), {"target": cube}, (0.5, -0.2), {})
+    at = {"xyz": np.array([0.55, -0.2, 0.03])}
+    rt.object_xyz = lambda name: at["xyz"]
+    assert rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]))  # 5 cm off centre, inside the box
+    at["xyz"] = np.array([0.5 + 0.12, -0.2, 0.03])  # over the wall
+    assert not rt._in_place_region("target", np.array([-0.12, 0.0, 0.0]))
+    cfg.place_region = "zone"  # the training criterion: within zone_radius of the centre
+    at["xyz"] = np.array([0.55, -0.2, 0.03])
+    assert not rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]))
+    assert rt._in_place_region("target", np.array([-0.01, 0.0, 0.0]))
+    cfg.place_region = "tray"
+    with pytest.raises(ValueError, match="place_region"):
+        rt._in_place_region("target", np.zeros(3))
+
+
+def test_predefined_moves_start_and_stop_smoothly():
+    from vdemo.planning.runtime import _min_jerk
+
+    t = np.linspace(0, 1, 101)
+    s = np.array([_min_jerk(x) for x in t])
+    assert s[0] == 0 and s[-1] == pytest.approx(1) and np.all(np.diff(s) >= 0)
+    assert s[1] < 1e-4 and 1 - s[-2] < 1e-4  # zero velocity at both ends

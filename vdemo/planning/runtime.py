@@ -98,7 +98,7 @@ class Runtime:
         dist = float(np.linalg.norm(np.asarray(pos) - start))
         n = max(1, int(np.ceil(dist / self.cfg.move_speed)))
         for i in range(1, max_decisions + 1):
-            a = min(i / n, 1.0)
+            a = _min_jerk(min(i / n, 1.0))
             p = start + a * (np.asarray(pos) - start)
             q = _slerp(q0, np.asarray(body_quat), a)
             self.robot.solve_ik(p, q, self.cfg.control_timestep)
@@ -291,6 +291,12 @@ class Runtime:
                 result.failed_operator = ""
                 break
         return result
+
+
+def _min_jerk(t: float) -> float:
+    """Minimum-jerk time scaling: zero velocity and acceleration at both ends, so a held
+    object is not swung out of the grasp when a move starts or stops."""
+    return t**3 * (10 - 15 * t + 6 * t**2)
 
 
 def _slerp(q0, q1, a: float) -> np.ndarray:
