@@ -21,6 +21,7 @@ runtime:
   move_speed: 0.01            # m per decision for predefined moves
   reach_tolerance: 0.01
   approach_height: 0.2        # pre-grasp hover above the table (training spawn: 0.15-0.38)
+  approach_clearance: 0.08    # pickUp starts at least this far above the object's top
   carry_height: 0.25
   lift_height: 0.2            # FACTS: lift 0.2 m before carrying
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped

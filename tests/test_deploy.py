@@ -173,3 +173,16 @@ def test_predefined_moves_start_and_stop_smoothly():
     s = np.array([_min_jerk(x) for x in t])
     assert s[0] == 0 and s[-1] == pytest.approx(1) and np.all(np.diff(s) >= 0)
     assert s[1] < 1e-4 and 1 - s[-2] < 1e-4  # zero velocity at both ends
+
+
+def test_pick_up_starts_clear_above_a_tall_object():
+    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+
+    cfg = compose_deploy_config(["task=pick_and_place", "object=water_bottle", "mode=top", "policy=scripted",
+                                 "runtime.pick_steps=1"])
+    first = FirstObservation(Fumble())
+    result = run_episode(cfg, policies={"pickUp": first, "place": ScriptedStandIn("place", cfg, 0)})
+    bottle_height = 2 * result["runtime"].objects["target"].half_extents[2]
+    assert bottle_height + 0.01 > cfg.runtime.approach_height  # the 0.2 m approach alone would not clear it
+    ee_height = GRASP_LAYOUT.unpack(first.first)["ee_pos"][2]  # skill frame: z above the table
+    assert ee_height >= bottle_height + cfg.runtime.approach_clearance - cfg.runtime.reach_tolerance

@@ -174,6 +174,12 @@ class Runtime:
     def op_pickUp(self, mode: str, obj: str):
         spec = self.objects[obj]
         z0 = self.object_xyz(obj)[2]
+        # as in training, the hand starts clear above the object's top (spawn >= 0.15 m over
+        # objects <= 0.14 m): a 0.2 m bottle would otherwise start between the fingers
+        pos, _ = self.robot.site_pose()
+        clear = z0 + spec.half_extents[2] + self.cfg.approach_clearance
+        if pos[2] < clear:
+            self.move_to_pose(np.array([pos[0], pos[1], clear]), self.robot.data.xquat[self.robot.ids.ee_body].copy())
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
