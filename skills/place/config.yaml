@@ -16,13 +16,14 @@ task:
   zone_tolerance: 0.01
   zone_max_height: 0.15
   upright_max_deg: 10.0
+  place_shaping: 2.0
   grasp_states: data/grasp_states/scripted
   stage_phases:
     random_height:
-    - name: ppo_gail_bc_2
-      frames: 600000
+    - name: ppo_bc_demos200
+      frames: 1000000
       lr: 0.0001
-      gail: true
+      gail: false
       bc: true
   stage_init_from:
     random_height: null
@@ -141,7 +142,7 @@ algo:
     minibatch: 512
     epochs: 3
     batches_per_update: 0
-  demos: null
+  demos: data/demos/place_scripted_200
 collector:
   num_envs: 16
   frames_per_batch: 16000
@@ -151,8 +152,8 @@ logger:
   checkpoint_every: 1
 preset:
   name: default
-  phase_frames: 600000
+  phase_frames: 1000000
 resume: false
-init_from: runs/place_v2/phase0_ppo_gail_bc.pt
+init_from: runs/place_v4/final.pt
 seed: 0
 num_envs: 1
