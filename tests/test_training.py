@@ -34,6 +34,7 @@ def test_resume_continues_from_the_saved_update(tmp_path):
     result = train(resumed, tmp_path)
     df = pd.read_csv(tmp_path / "metrics.csv")
     assert result["updates"] == 6 and list(df["update"]) == [1, 2, 3, 4, 5, 6]
+    assert df["wall_time"].is_monotonic_increasing  # the clock goes on from the checkpoint
 
 
 def test_random_height_starts_from_fixed_height(tmp_path, monkeypatch):

@@ -91,7 +91,8 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
     if lessons:
         set_lesson(env, lessons[state["lesson"]])
     outcomes: deque = deque(maxlen=max([lesson.min_episodes for lesson in lessons] + [100]))
-    t_start = time.perf_counter()
+    # wall time counts on from the last logged update after a resume
+    t_start = time.perf_counter() - (float(rows[-1]["wall_time"]) if rows else 0.0)
     for phase_index in range(state["phase"], len(phases)):
         phase = phases[phase_index]
         total = cfg.preset.phase_frames or phase.frames
