@@ -16,7 +16,6 @@ task:
   zone_tolerance: 0.01
   zone_max_height: 0.15
   upright_max_deg: 10.0
-  place_shaping: 0.0
   grasp_states: data/grasp_states/scripted
   stage_phases: {}
   stage_init_from: {}
@@ -27,11 +26,16 @@ stage:
   - 0.03
   - 0.14
   phases:
-  - name: ppo_bc_ft
-    frames: 1000000
+  - name: ppo_gail_1
+    frames: 20000000
     lr: 5.0e-05
-    gail: false
-    bc: true
+    gail: true
+    bc: false
+  - name: ppo_gail_2
+    frames: 20000000
+    lr: 1.0e-05
+    gail: true
+    bc: false
   lessons: []
   init_from: latest:grasp/fixed_height
 env:
@@ -140,8 +144,8 @@ logger:
   checkpoint_every: 1
 preset:
   name: default
-  phase_frames: 1000000
-resume: true
-init_from: runs/grasp_random_v2/final.pt
+  phase_frames: 500000
+resume: false
+init_from: null
 seed: 0
 num_envs: 1
