@@ -27,6 +27,7 @@ runtime:
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
   pick_steps: 400
   place_steps: 400
+  place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
   release_decisions: 10
   release_patience: 3         # decisions without G before "dropped", as in training
   n_place: 10                 # place success as in training

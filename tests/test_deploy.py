@@ -186,3 +186,30 @@ def test_pick_up_starts_clear_above_a_tall_object():
     assert bottle_height + 0.01 > cfg.runtime.approach_height  # the 0.2 m approach alone would not clear it
     ee_height = GRASP_LAYOUT.unpack(first.first)["ee_pos"][2]  # skill frame: z above the table
     assert ee_height >= bottle_height + cfg.runtime.approach_clearance - cfg.runtime.reach_tolerance
+
+
+class Opener:
+    """Wraps a policy and always asks for the hand to open."""
+
+    def __init__(self, policy):
+        self.policy = policy
+
+    def reset(self, observation, target_pose):
+        self.policy.reset(observation, target_pose)
+
+    def __call__(self, observation, target_pose):
+        return np.concatenate([self.policy(observation, target_pose)[:-1], [0.0]])
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_place_holds_the_grip_when_configured(hold):
+    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
+                                 f"runtime.place_holds_grip={str(hold).lower()}"])
+    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": Opener(ScriptedStandIn("place", cfg, 0))}
+    result = run_episode(cfg, policies=policies)
+    place = next(o for o in result["outcomes"] if o.step.startswith("place"))
+    assert place.success == hold and result["success"] == hold
+    if not hold:
+        assert place.reason == "dropped"

@@ -158,11 +158,13 @@ class Runtime:
         yaw = float(np.arctan2(x_axis[1], x_axis[0]))
         return SkillFrame(0.5 * (ee[:2] + np.asarray(target_xy)), yaw)
 
-    def _run_policy(self, op: str, adapter: SkillAdapter, done, max_steps: int):
+    def _run_policy(self, op: str, adapter: SkillAdapter, done, max_steps: int, hold_grip: bool = False):
         policy = self.policies[op]
         policy.reset(adapter.observation(), adapter.target_pose())
         for _ in range(max_steps):
             action = policy(adapter.observation(), adapter.target_pose())
+            if hold_grip:
+                action = np.concatenate([action[:-1], [1.0]])
             adapter.apply(action)
             if self.on_step is not None:
                 self.on_step(self)
@@ -221,7 +223,9 @@ class Runtime:
                 return False, "dropped"
             return None
 
-        ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps)
+        # in training any opening during place ends the episode as a failure, so the place
+        # skill's grip output carries no task information; the plan's release opens the hand
+        ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps, hold_grip=self.cfg.place_holds_grip)
         self.robot_at = loc2 if ok else self.robot_at
         return ok, reason
 
