@@ -213,3 +213,15 @@ def test_place_holds_the_grip_when_configured(hold):
     assert place.success == hold and result["success"] == hold
     if not hold:
         assert place.reason == "dropped"
+
+
+def test_pick_and_place_table_reports_task_success_with_replans():
+    import pandas as pd
+
+    from vdemo.planning.evaluation import pick_and_place_table
+
+    # two seeds, one episode each: the first pickUp failed, a replan then finished the task
+    rows = [dict(object="cube", mode="lat", seed=s, episode=0, success=True, failed="",
+                 pickUp=False, move=False, place=False, release=False) for s in (0, 1)]
+    line = pick_and_place_table(pd.DataFrame(rows)).splitlines()[2]
+    assert line.startswith("| cube | lat | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 100 ± 0.0 |")

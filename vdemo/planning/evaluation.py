@@ -91,11 +91,12 @@ def ci(series_by_seed) -> str:
 
 
 def pick_and_place_table(df: pd.DataFrame) -> str:
-    lines = ["| object | mode | pickUp | move | place | release (task) | paper (pickUp/move/place/release) |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+    """Stages count each operator's first run; ``task`` is whole-task success, replans included."""
+    lines = ["| object | mode | pickUp | move | place | release | task | paper (pickUp/move/place/release) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (obj, mode), g in df.groupby(["object", "mode"], sort=False):
-        per_seed = g.groupby("seed")[list(STAGES)].mean()
-        cells = [ci(per_seed[s]) for s in STAGES]
+        per_seed = g.groupby("seed")[[*STAGES, "success"]].mean()
+        cells = [ci(per_seed[s]) for s in (*STAGES, "success")]
         paper = "/".join(map(str, PAPER_PNP.get((obj, mode), ())))
         lines.append(f"| {obj} | {mode} | " + " | ".join(cells) + f" | {paper} |")
     return "\n".join(lines)
@@ -119,7 +120,7 @@ def bar_chart(df: pd.DataFrame, experiment: str, path) -> None:
     fig, ax = plt.subplots(figsize=(9, 4))
     if experiment == "pick_and_place":
         keys = list(df.groupby(["object", "mode"], sort=False).groups)
-        ours = [100 * df[(df.object == o) & (df["mode"] == m)]["release"].mean() for o, m in keys]
+        ours = [100 * df[(df.object == o) & (df["mode"] == m)]["success"].mean() for o, m in keys]
         paper = [PAPER_PNP.get(k, (0, 0, 0, 0))[3] for k in keys]
         labels = [f"{o}\n{m}" for o, m in keys]
     else:
