@@ -29,7 +29,8 @@ runtime:
   place_steps: 400
   place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
   release_decisions: 10
-  release_patience: 3         # decisions without G before "dropped", as in training
+  release_patience: 3         # decisions without G before "dropped", as in training ...
+  drop_distance: 0.02         # ... once the object has also moved this far relative to the hand
   n_place: 10                 # place success as in training
   place_region: box           # box: object wholly on the box floor (the effect (at ?o box)); zone: as in training
   zone_radius: 0.02           # place_region=zone: base centre within this of the box centre

@@ -176,7 +176,11 @@ def test_predefined_moves_start_and_stop_smoothly():
 
 
 def test_pick_up_starts_clear_above_a_tall_object():
-    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+    from vdemo.planning.deploy import (
+        ScriptedStandIn,
+        compose_deploy_config,
+        run_episode,
+    )
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=water_bottle", "mode=top", "policy=scripted",
                                  "runtime.pick_steps=1"])
@@ -203,7 +207,11 @@ class Opener:
 
 @pytest.mark.parametrize("hold", [True, False])
 def test_place_holds_the_grip_when_configured(hold):
-    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+    from vdemo.planning.deploy import (
+        ScriptedStandIn,
+        compose_deploy_config,
+        run_episode,
+    )
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
                                  f"runtime.place_holds_grip={str(hold).lower()}"])
@@ -225,3 +233,15 @@ def test_pick_and_place_table_reports_task_success_with_replans():
                  pickUp=False, move=False, place=False, release=False) for s in (0, 1)]
     line = pick_and_place_table(pd.DataFrame(rows)).splitlines()[2]
     assert line.startswith("| cube | lat | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 100 ± 0.0 |")
+
+
+def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
+    """G can flicker off (one pad touching) while the object is still carried."""
+    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+
+    real = SkillAdapter.grasped
+    monkeypatch.setattr(SkillAdapter, "grasped", lambda self: False if self.layout.name == "place" else real(self))
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted"])
+    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": ScriptedStandIn("place", cfg, 0)}
+    result = run_episode(cfg, policies=policies)
+    assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]

@@ -207,6 +207,12 @@ class Runtime:
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
                                control_timestep=self.cfg.control_timestep)
         count, lost = [0], [0]
+        grip_offset = self.object_xyz(obj) - self.robot.ee_point()
+
+        def left_hand() -> bool:
+            """G can drop while the object still moves with the hand (one pad touching)."""
+            offset = self.object_xyz(obj) - self.robot.ee_point()
+            return bool(np.linalg.norm(offset - grip_offset) > self.cfg.drop_distance)
 
         def done(a):
             corners = a.corners()
@@ -219,7 +225,8 @@ class Runtime:
             if count[0] >= self.cfg.n_place:
                 return True, ""
             lost[0] = 0 if (a.grasped() or inside) else lost[0] + 1
-            if lost[0] >= self.cfg.release_patience:  # as in training: G lost for a few decisions
+            # as in training, G lost for a few decisions; and the object has left the hand
+            if lost[0] >= self.cfg.release_patience and left_hand():
                 return False, "dropped"
             return None
 
