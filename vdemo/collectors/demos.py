@@ -123,7 +123,7 @@ class DemoDataset:
         try:
             meta = json.loads((folder / EPISODE).read_text())
             td = TensorDict.load_memmap(folder)
-        except Exception as err:
+        except Exception as err:  # any read failure means a corrupt episode
             raise DatasetError(f"episode {folder} cannot be read: {err}") from err
         for k in STEP_KEYS:
             if k not in td.keys(include_nested=True):

@@ -86,7 +86,7 @@ def load_grasp_states(path: str | Path) -> TensorDict:
     try:
         info = json.loads((path / INFO).read_text())
         td = TensorDict.load_memmap(path)
-    except Exception as err:
+    except Exception as err:  # any read failure means a corrupt folder
         raise GraspStatesError(f"grasp-states dataset {path} cannot be read: {err}") from err
     if info.get("format_version") != FORMAT_VERSION:
         raise GraspStatesError(f"{path}: format_version {info.get('format_version')!r}, expected {FORMAT_VERSION}")

@@ -8,8 +8,9 @@ is within ``zone_radius`` horizontally and ``zone_tolerance`` vertically of the 
 object's axis is within ``upright_max_deg`` of vertical earns R_place; ``n_place`` such steps
 in a row succeed. ``place_shaping`` > 0 adds a potential-based term, weight x the step's
 decrease of the base-to-zone distance, so a policy that hovers near the zone still sees which
-way is closer (a shaping term of this form leaves the optimal policy unchanged). Failures: release, gripper-table collision, the object touching the
-table outside the zone, losing the placement once started, leaving the region.
+way is closer (a term of this form leaves the optimal policy unchanged). Failures: release,
+gripper-table collision, the object touching the table outside the zone, losing the
+placement once started, leaving the region.
 """
 
 from __future__ import annotations

@@ -171,8 +171,8 @@ class Robot:
     # ---- commands --------------------------------------------------------------------
     def gripper_commanded_closed(self) -> bool:
         """Whether the gripper's last command was the closed one."""
-        closed, opened = self.cfg.gripper_closed, self.cfg.gripper_open
-        return bool(abs(self.data.ctrl[self.ids.gripper_actuator] - closed) < abs(self.data.ctrl[self.ids.gripper_actuator] - opened))
+        ctrl = self.data.ctrl[self.ids.gripper_actuator]
+        return bool(abs(ctrl - self.cfg.gripper_closed) < abs(ctrl - self.cfg.gripper_open))
 
     def command_gripper(self, close: bool) -> None:
         self.data.ctrl[self.ids.gripper_actuator] = self.cfg.gripper_closed if close else self.cfg.gripper_open
