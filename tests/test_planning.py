@@ -242,7 +242,7 @@ def test_hddl_export_parses_with_unified_planning(tmp_path, name):
     (tmp_path / "d.hddl").write_text(domain_to_hddl(domain))
     (tmp_path / "p.hddl").write_text(problem_to_hddl(domain, problem))
     parsed = up_io.PDDLReader().parse_problem(str(tmp_path / "d.hddl"), str(tmp_path / "p.hddl"))
-    lower = lambda names: {n.lower() for n in names}
+    lower = lambda names: {n.lower() for n in names}  # PDDL names are case-insensitive
     assert lower(a.name for a in parsed.actions) == lower(domain.operators)
     assert lower(m.name for m in parsed.methods) == lower(m.name for m in domain.methods)
     assert lower(t.name for t in parsed.tasks) == lower(domain.tasks)

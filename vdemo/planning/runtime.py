@@ -92,9 +92,13 @@ class Runtime:
         if self.on_step is not None:
             self.on_step(self)
 
+    def _hand_quat(self) -> np.ndarray:
+        """The end-effector body's current orientation (moves that keep it)."""
+        return self.robot.data.xquat[self.robot.ids.ee_body].copy()
+
     def move_to_pose(self, pos, body_quat, max_decisions: int = 200) -> bool:
         start, _ = self.robot.site_pose()
-        q0 = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+        q0 = self._hand_quat()
         dist = float(np.linalg.norm(np.asarray(pos) - start))
         n = max(1, int(np.ceil(dist / self.cfg.move_speed)))
         for i in range(1, max_decisions + 1):
@@ -143,11 +147,11 @@ class Runtime:
     def op_move(self, loc1: str, loc2: str):
         if self.held is not None:  # lift before carrying (FACTS: 0.2 m)
             pos, _ = self.robot.site_pose()
-            keep = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+            keep = self._hand_quat()
             self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep)
         pos, quat = self.location_pose(loc2)
         if quat is None:
-            quat = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+            quat = self._hand_quat()
         ok = self.move_to_pose(pos, quat)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
@@ -181,7 +185,7 @@ class Runtime:
         pos, _ = self.robot.site_pose()
         clear = z0 + spec.half_extents[2] + self.cfg.approach_clearance
         if pos[2] < clear:
-            self.move_to_pose(np.array([pos[0], pos[1], clear]), self.robot.data.xquat[self.robot.ids.ee_body].copy())
+            self.move_to_pose(np.array([pos[0], pos[1], clear]), self._hand_quat())
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
@@ -253,7 +257,7 @@ class Runtime:
             self._decide()
         self.held = None
         pos, _ = self.robot.site_pose()
-        keep = self.robot.data.xquat[self.robot.ids.ee_body].copy()
+        keep = self._hand_quat()
         self.move_to_pose(pos + np.array([0, 0, 0.08]), keep, max_decisions=40)
         return True, ""
 

@@ -32,7 +32,7 @@ def load(path: str | Path) -> dict:
         raise ConfigError(f"checkpoint {path} not found")
     try:
         return torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as err:
+    except Exception as err:  # any failure means an unreadable checkpoint
         raise ConfigError(f"checkpoint {path} cannot be read: {err}") from err
 
 
