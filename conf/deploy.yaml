@@ -19,6 +19,10 @@ runtime:
   max_translation: 0.005      # M_P, as in training
   max_rotation_deg: 1.0       # M_theta
   move_speed: 0.01            # m per decision for predefined moves
+  carry_speed: 0.0025         # ... and for moves that carry a held object (5 cm/s)
+  turn_speed_deg: 3.0         # degrees per decision for predefined turns
+  turn_tolerance_deg: 3.0     # a move has arrived once within this of its orientation
+  grasp_yaw: clearance        # top pickUp: clearance turns the open hand clear of neighbours; keep
   reach_tolerance: 0.01
   approach_height: 0.2        # pre-grasp hover above the table (training spawn: 0.15-0.38)
   approach_clearance: 0.08    # pickUp starts at least this far above the object's top

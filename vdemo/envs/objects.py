@@ -25,6 +25,11 @@ class ObjectSpec:
     half_extents: tuple[float, float, float]
     mass: float
     profile: tuple[tuple[float, float], ...] = ()  # (z from the base, radius) for revolutions
+    shell_from: float | None = None  # z from the base above which the object is a thin shell
+
+
+SHELL_THICKNESS = 0.002  # glass wall of a wine glass's bowl
+GLASS_BOWL_FROM = 0.085  # unscaled height where the glass's hollow bowl begins
 
 
 def wine_glass_profile(scale: float) -> list[tuple[float, float]]:
@@ -50,14 +55,29 @@ def sample_object(kind: str, rng: np.random.Generator, world) -> ObjectSpec:
     if kind == "cube":
         e = rng.uniform(0.035, 0.04) / 2
         return ObjectSpec(kind, (e, e, e), mass)
+    shell_from = None
     if kind == "wine_glass":
-        prof = wine_glass_profile(rng.uniform(0.8, 1.0))
+        scale = rng.uniform(0.8, 1.0)
+        prof, shell_from = wine_glass_profile(scale), GLASS_BOWL_FROM * scale
     elif kind == "water_bottle":
         prof = water_bottle_profile(rng.uniform(0.04, 0.05))
     else:
         raise ValueError(f"object {kind!r} is unknown; choose one of {OBJECTS}")
     rmax, height = max(r for _, r in prof), prof[-1][0]
-    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof))
+    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof), shell_from)
+
+
+def piece_volumes(profile, shell_from: float | None = None) -> list[float]:
+    """Material volume of each frustum between consecutive rings: solid, or above
+    ``shell_from`` a wall of SHELL_THICKNESS (a glass's bowl is hollow, so its mass, and its
+    centre of mass, sit far lower than a solid glass-shaped body's)."""
+    out = []
+    for (z0, r0), (z1, r1) in zip(profile, profile[1:]):
+        if shell_from is not None and z0 >= shell_from - 1e-9:
+            out.append(np.pi * (r0 + r1) * np.hypot(z1 - z0, r1 - r0) * SHELL_THICKNESS)
+        else:
+            out.append(np.pi * (r0**2 + r0 * r1 + r1**2) * (z1 - z0) / 3)
+    return out
 
 
 def _ring(z: float, r: float) -> np.ndarray:
@@ -104,7 +124,7 @@ def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: f
     spec.add_mesh(name=f"{name}_visual", uservert=verts.reshape(-1).tolist(), userface=faces.reshape(-1).tolist())
     body.add_geom(name=f"{name}_visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_visual",
                   contype=0, conaffinity=0, group=1, rgba=rgba, mass=0)
-    volumes = [np.pi * (r0**2 + r0 * r1 + r1**2) * (z1 - z0) / 3 for (z0, r0), (z1, r1) in zip(prof, prof[1:])]
+    volumes = piece_volumes(obj.profile, obj.shell_from)
     for i, ((z0, r0), (z1, r1)) in enumerate(zip(prof, prof[1:])):
         piece = np.concatenate([_ring(z0, r0), _ring(z1, r1)])
         spec.add_mesh(name=f"{name}_piece{i}", uservert=piece.reshape(-1).tolist())

@@ -23,6 +23,7 @@ from vdemo.planning.abstraction import (
     abstract,
     restrict,
 )
+from vdemo.planning.grasp_yaw import clear_grasp_yaw
 from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
 from vdemo.robots.adapter import SkillAdapter, SkillFrame
@@ -96,18 +97,20 @@ class Runtime:
         """The end-effector body's current orientation (moves that keep it)."""
         return self.robot.data.xquat[self.robot.ids.ee_body].copy()
 
-    def move_to_pose(self, pos, body_quat, max_decisions: int = 200) -> bool:
+    def move_to_pose(self, pos, body_quat, max_decisions: int = 200, speed: float | None = None) -> bool:
         start, _ = self.robot.site_pose()
         q0 = self._hand_quat()
         dist = float(np.linalg.norm(np.asarray(pos) - start))
-        n = max(1, int(np.ceil(dist / self.cfg.move_speed)))
-        for i in range(1, max_decisions + 1):
+        turn = 2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, body_quat))))))
+        n = max(1, int(np.ceil(dist / (speed or self.cfg.move_speed))), int(np.ceil(turn / self.cfg.turn_speed_deg)))
+        for i in range(1, max(max_decisions, n) + 1):
             a = _min_jerk(min(i / n, 1.0))
             p = start + a * (np.asarray(pos) - start)
             q = _slerp(q0, np.asarray(body_quat), a)
             self.robot.solve_ik(p, q, self.cfg.control_timestep)
             self._decide()
-            if a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.reach_tolerance:
+            if (a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.reach_tolerance
+                    and _same_rotation(self._hand_quat(), body_quat, self.cfg.turn_tolerance_deg)):
                 return True
         return False
 
@@ -145,14 +148,17 @@ class Runtime:
         return True, "symbolic"
 
     def op_move(self, loc1: str, loc2: str):
+        # a held object is carried slower: a glass held by its stem sits on its grasp like an
+        # inverted pendulum, and the carry's accelerations tip it out of the fingers
+        speed = self.cfg.move_speed if self.held is None else self.cfg.carry_speed
         if self.held is not None:  # lift before carrying (FACTS: 0.2 m)
             pos, _ = self.robot.site_pose()
             keep = self._hand_quat()
-            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep)
+            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep, speed=speed)
         pos, quat = self.location_pose(loc2)
         if quat is None:
             quat = self._hand_quat()
-        ok = self.move_to_pose(pos, quat)
+        ok = self.move_to_pose(pos, quat, speed=speed)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
 
@@ -184,8 +190,9 @@ class Runtime:
         # objects <= 0.14 m): a 0.2 m bottle would otherwise start between the fingers
         pos, _ = self.robot.site_pose()
         clear = z0 + spec.half_extents[2] + self.cfg.approach_clearance
-        if pos[2] < clear:
-            self.move_to_pose(np.array([pos[0], pos[1], clear]), self._hand_quat())
+        quat = self._top_grasp_quat(obj) if mode == "top" else self._hand_quat()
+        if pos[2] < clear or not _same_rotation(quat, self._hand_quat()):
+            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], clear)]), quat)
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
@@ -202,6 +209,24 @@ class Runtime:
         if ok:
             self.held = obj
         return ok, reason
+
+    def _top_grasp_quat(self, obj: str) -> np.ndarray:
+        """The hand turned about the vertical so that its open footprint clears the objects
+        around ``obj`` (``grasp_yaw=clearance``); ``keep``: the current orientation."""
+        q = self._hand_quat()
+        if self.cfg.grasp_yaw == "keep":
+            return q
+        if self.cfg.grasp_yaw != "clearance":
+            raise ValueError(f"runtime.grasp_yaw={self.cfg.grasp_yaw!r}: choose 'clearance' or 'keep'")
+        centre = self.object_xyz(obj)
+        neighbours = []
+        for name, spec in self.objects.items():
+            p = self.object_xyz(name)
+            if name != obj and p[2] > 0.0:  # objects dropped off the table are gone
+                neighbours.append((p[0] - centre[0], p[1] - centre[1], max(spec.half_extents[:2])))
+        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:2, 0]
+        yaw = clear_grasp_yaw(closing, neighbours, *self.robot.hand_half_extents)
+        return geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), q)
 
     def op_place(self, obj: str, loc1: str, loc2: str):
         spec = self.objects[obj]
@@ -312,6 +337,10 @@ class Runtime:
                 result.failed_operator = ""
                 break
         return result
+
+
+def _same_rotation(q0, q1, tol_deg: float = 0.5) -> bool:
+    return bool(2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, q1)))))) <= tol_deg)
 
 
 def _min_jerk(t: float) -> float:

@@ -44,6 +44,10 @@ def load_robot_spec(rcfg) -> mujoco.MjSpec:
     if rcfg.get("gripper_gain") is not None:
         act.gainprm[0] = rcfg.gripper_gain
         act.biasprm[:3] = list(rcfg.gripper_bias)
+    if rcfg.get("gripper_ctrlrange") is not None:
+        act.ctrlrange = list(rcfg.gripper_ctrlrange)
+    if rcfg.get("gripper_forcerange") is not None:
+        act.forcerange = list(rcfg.gripper_forcerange)
     return spec
 
 
@@ -97,6 +101,7 @@ class Robot:
         z = -approach / np.linalg.norm(approach)
         x = closing / np.linalg.norm(closing)
         self._R_body_train = np.stack([x, np.cross(z, x), z], axis=1)
+        self.hand_half_extents = self._hand_half_extents()
 
     def _id(self, kind, name, field, table=None):
         i = mujoco.mj_name2id(self.model, kind, name)
@@ -113,6 +118,39 @@ class Robot:
         if not geoms:
             raise RobotConfigError(f"robot {self.cfg.name}: no geom of class {pad_cfg.class_prefix}* in {pad_cfg.body}")
         return geoms
+
+    def _hand_half_extents(self) -> tuple[float, float]:
+        """Half size of the open hand seen along its approach axis: (along the closing axis,
+        across it), over the collision geoms of ee_body and its children at the home key."""
+        m = self.ik_model
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, self.cfg.home_key))
+        mujoco.mj_forward(m, d)
+        hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, self.cfg.ee_body)
+
+        def in_hand(b: int) -> bool:
+            while b > 0:
+                if b == hand:
+                    return True
+                b = m.body_parentid[b]
+            return False
+
+        R = d.xmat[hand].reshape(3, 3) @ self._R_body_train  # columns: closing, across, -approach
+        pts = []
+        for g in range(m.ngeom):
+            if not in_hand(m.geom_bodyid[g]) or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
+                continue
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+                i = m.geom_dataid[g]
+                local = m.mesh_vert[m.mesh_vertadr[i]:m.mesh_vertadr[i] + m.mesh_vertnum[i]]
+            else:  # a primitive: the cube around its bounding sphere
+                rb = m.geom_rbound[g]
+                local = np.array(np.meshgrid([-rb, rb], [-rb, rb], [-rb, rb])).reshape(3, -1).T
+            pts.append((d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T - d.xpos[hand]) @ R)
+        if not pts:
+            raise RobotConfigError(f"robot {self.cfg.name}: ee_body {self.cfg.ee_body!r} has no collision geoms")
+        ext = np.abs(np.concatenate(pts)).max(axis=0)
+        return float(ext[0]), float(ext[1])
 
     # ---- state -----------------------------------------------------------------------
     def reset_home(self) -> None:
