@@ -12,6 +12,8 @@ render: false
 out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)
 policy: skills                # skills: the trained skills; scripted: the scripted operator as stand-in
 skills: skills
+scene:
+  noslip_iterations: 5        # MuJoCo noslip post-pass: no frictional creep of held objects
 runtime:
   replan: false
   max_replans: 2
@@ -33,6 +35,7 @@ runtime:
   place_steps: 400
   place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
   release_decisions: 10
+  retreat_distance: 0.08      # release backs the hand out this far along its approach axis
   release_patience: 3         # decisions without G before "dropped", as in training ...
   drop_distance: 0.02         # ... once the object has also moved this far relative to the hand
   n_place: 10                 # place success as in training

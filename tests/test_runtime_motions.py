@@ -48,3 +48,37 @@ def test_a_turn_in_place_takes_as_long_as_the_turn_speed_asks_and_arrives():
     assert ok and n >= 60 / rt.cfg.turn_speed_deg
     err = 2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(rt._hand_quat(), q))))))
     assert err <= rt.cfg.turn_tolerance_deg
+
+
+def test_release_backs_the_hand_out_along_its_approach_axis():
+    from vdemo.envs import geometry as geo
+
+    rt = _runtime()
+    pos, _ = rt.robot.site_pose()
+    side = geo.quat_mul(rt._hand_quat(), geo.axis_angle_quat([0, 1, 0], np.deg2rad(70)))  # fingers tilted toward horizontal
+    assert rt.move_to_pose(pos, side)
+    approach = -geo.quat_to_mat(rt.robot.train_frame_quat())[:, 2]
+    assert abs(approach[2]) < 0.5  # mostly horizontal
+    start, _ = rt.robot.site_pose()
+    ok, reason = rt.op_release("target")
+    moved = rt.robot.site_pose()[0] - start
+    assert ok, reason
+    assert np.dot(moved, -approach) > 0.9 * rt.cfg.retreat_distance - rt.cfg.reach_tolerance
+    assert np.linalg.norm(moved) < rt.cfg.retreat_distance + 2 * rt.cfg.reach_tolerance
+
+
+def test_release_fails_when_the_object_rises_with_the_hand():
+    rt = _runtime()
+    heights = iter([0.05, 0.05 + 2 * rt.cfg.lift_success])
+    real = rt.object_xyz
+    rt.object_xyz = lambda name: np.array([*real(name)[:2], next(heights)])
+    ok, reason = rt.op_release("target")
+    assert not ok and reason == "object rose with the hand"
+
+
+def test_deployed_scene_uses_the_configured_noslip_iterations():
+    from vdemo.planning.deploy import run_episode
+
+    cfg = compose_deploy_config(["task=pick_and_place", "policy=scripted", "runtime.pick_steps=1", "scene.noslip_iterations=3"])
+    result = run_episode(cfg)
+    assert result["runtime"].model.opt.noslip_iterations == 3

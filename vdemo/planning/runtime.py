@@ -277,13 +277,20 @@ class Runtime:
         return bool(np.all(np.abs(self.object_xyz(obj)[:2] - np.asarray(self.box_xy)) <= room))
 
     def op_release(self, obj: str):
+        """Open, then back the hand out along its approach axis (straight up for a top grasp):
+        lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
+        the object rose with the hand."""
         self.robot.command_gripper(False)
         for _ in range(self.cfg.release_decisions):
             self._decide()
         self.held = None
+        z0 = self.object_xyz(obj)[2]
         pos, _ = self.robot.site_pose()
         keep = self._hand_quat()
-        self.move_to_pose(pos + np.array([0, 0, 0.08]), keep, max_decisions=40)
+        approach = -geo.quat_to_mat(self.robot.train_frame_quat())[:, 2]
+        self.move_to_pose(pos - self.cfg.retreat_distance * approach, keep, max_decisions=40)
+        if self.object_xyz(obj)[2] - z0 > self.cfg.lift_success:
+            return False, "object rose with the hand"
         return True, ""
 
     # ---- plans -----------------------------------------------------------------------
