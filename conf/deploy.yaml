@@ -12,8 +12,6 @@ render: false
 out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)
 policy: skills                # skills: the trained skills; scripted: the scripted operator as stand-in
 skills: skills
-scene:
-  noslip_iterations: 5        # MuJoCo noslip post-pass: no frictional creep of held objects
 runtime:
   replan: false
   max_replans: 2
@@ -22,6 +20,7 @@ runtime:
   max_rotation_deg: 1.0       # M_theta
   move_speed: 0.01            # m per decision for predefined moves
   carry_speed: 0.0025         # ... and for moves that carry a held object (5 cm/s)
+  carry_noslip_iterations: 5  # MuJoCo noslip post-pass while carrying: no frictional creep
   turn_speed_deg: 3.0         # degrees per decision for predefined turns
   turn_tolerance_deg: 3.0     # a move has arrived once within this of its orientation
   grasp_yaw: clearance        # top pickUp: clearance turns the open hand clear of neighbours; keep

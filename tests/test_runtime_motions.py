@@ -76,9 +76,14 @@ def test_release_fails_when_the_object_rises_with_the_hand():
     assert not ok and reason == "object rose with the hand"
 
 
-def test_deployed_scene_uses_the_configured_noslip_iterations():
-    from vdemo.planning.deploy import run_episode
-
-    cfg = compose_deploy_config(["task=pick_and_place", "policy=scripted", "runtime.pick_steps=1", "scene.noslip_iterations=3"])
-    result = run_episode(cfg)
-    assert result["runtime"].model.opt.noslip_iterations == 3
+def test_carries_run_with_the_noslip_pass_and_the_skills_without():
+    rt = _runtime()
+    seen = set()
+    rt.on_step = lambda r: seen.add(int(r.model.opt.noslip_iterations))
+    rt.op_move("home", "far")
+    assert seen == {0}  # an empty hand: the training physics
+    rt.held = "target"
+    seen.clear()
+    rt.op_move("home", "far")
+    assert seen == {rt.cfg.carry_noslip_iterations} and rt.cfg.carry_noslip_iterations > 0
+    assert rt.model.opt.noslip_iterations == 0  # restored for the skill that follows

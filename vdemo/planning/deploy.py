@@ -90,8 +90,7 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     rng = np.random.default_rng(int(dcfg.seed))
     layout, box_xy, grid = sample_layout(dcfg, rng)
     rcfg = dcfg.robot
-    spec = build_tabletop(rcfg, [(n, s, xy) for n, (s, xy) in layout.items()], box_xy,
-                          noslip_iterations=int(dcfg.scene.noslip_iterations))
+    spec = build_tabletop(rcfg, [(n, s, xy) for n, (s, xy) in layout.items()], box_xy)
     model = spec.compile()
     data = mujoco.MjData(model)
     robot = Robot(rcfg, model, data, spec)

@@ -148,6 +148,19 @@ class Runtime:
         return True, "symbolic"
 
     def op_move(self, loc1: str, loc2: str):
+        # MuJoCo's soft friction lets a held object creep along the pads under its weight (a
+        # top-held bottle slid 2 mm/s and fell during the carry); carries run with the noslip
+        # post-pass, which removes that creep. The skills keep the physics they were trained
+        # in: with noslip, place tips a cylinder that can no longer slide up in the fingers.
+        saved = self.model.opt.noslip_iterations
+        if self.held is not None:
+            self.model.opt.noslip_iterations = self.cfg.carry_noslip_iterations
+        try:
+            return self._move(loc2)
+        finally:
+            self.model.opt.noslip_iterations = saved
+
+    def _move(self, loc2: str):
         # a held object is carried slower: a glass held by its stem sits on its grasp like an
         # inverted pendulum, and the carry's accelerations tip it out of the fingers
         speed = self.cfg.move_speed if self.held is None else self.cfg.carry_speed
