@@ -221,6 +221,7 @@ def test_place_holds_the_grip_when_configured(hold):
     assert place.success == hold and result["success"] == hold
     if not hold:
         assert place.reason == "dropped"
+        assert result["runtime"].held is None  # out of the hand: a replan must not plan from holding
 
 
 def test_pick_and_place_table_reports_task_success_with_replans():

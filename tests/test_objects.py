@@ -1,3 +1,5 @@
+from itertools import pairwise
+
 import numpy as np
 import pytest
 
@@ -6,7 +8,7 @@ from vdemo.envs.objects import piece_volumes, sample_object
 
 
 def _com_height(profile, volumes):
-    mids = [(z0 + z1) / 2 for (z0, _), (z1, _) in zip(profile, profile[1:])]
+    mids = [(z0 + z1) / 2 for (z0, _), (z1, _) in pairwise(profile)]
     return float(np.dot(mids, volumes) / np.sum(volumes))
 
 

@@ -247,3 +247,10 @@ def test_hddl_export_parses_with_unified_planning(tmp_path, name):
     assert lower(m.name for m in parsed.methods) == lower(m.name for m in domain.methods)
     assert lower(t.name for t in parsed.tasks) == lower(domain.tasks)
     assert len(parsed.task_network.subtasks) == 1
+
+
+def test_a_replan_while_holding_the_object_only_leaves_it(pnp):
+    scene = Scene([SceneObject("cup", 0.21, 0.09, 0.02)], box_xy=(0.2, -0.15), held="cup", robot_at="box_approach")
+    problem, _ = make_problem(pnp, scene, GRID, "pick_and_place", obj="cup", mode="lat")
+    steps = Planner(pnp).plan(problem).steps()
+    assert steps == ["move(box_approach, box_approach)", "place(cup, box_approach, box)", "release(cup)"]

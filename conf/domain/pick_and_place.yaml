@@ -41,6 +41,11 @@ methods:                  # tried in this order
     parameters: {obj: item, mode: grasp_mode, loc: location}
     precondition: []
     subtasks: ["take(?obj, ?mode)", "leave(?obj, ?loc)"]
+  m_take_held:              # already in the hand (a replan after a failed move or place)
+    task: "take(?obj, ?mode)"
+    parameters: {obj: item, mode: grasp_mode}
+    precondition: ["holding(?obj)"]
+    subtasks: []
   m_take_left:
     task: "take(?obj, ?mode)"
     parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, lside: location}

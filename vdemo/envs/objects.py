@@ -11,6 +11,7 @@ which is all the policies observe of it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import mujoco
 import numpy as np
@@ -72,7 +73,7 @@ def piece_volumes(profile, shell_from: float | None = None) -> list[float]:
     ``shell_from`` a wall of SHELL_THICKNESS (a glass's bowl is hollow, so its mass, and its
     centre of mass, sit far lower than a solid glass-shaped body's)."""
     out = []
-    for (z0, r0), (z1, r1) in zip(profile, profile[1:]):
+    for (z0, r0), (z1, r1) in pairwise(profile):
         if shell_from is not None and z0 >= shell_from - 1e-9:
             out.append(np.pi * (r0 + r1) * np.hypot(z1 - z0, r1 - r0) * SHELL_THICKNESS)
         else:
@@ -125,7 +126,7 @@ def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: f
     body.add_geom(name=f"{name}_visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_visual",
                   contype=0, conaffinity=0, group=1, rgba=rgba, mass=0)
     volumes = piece_volumes(obj.profile, obj.shell_from)
-    for i, ((z0, r0), (z1, r1)) in enumerate(zip(prof, prof[1:])):
+    for i, ((z0, r0), (z1, r1)) in enumerate(pairwise(prof)):
         piece = np.concatenate([_ring(z0, r0), _ring(z1, r1)])
         spec.add_mesh(name=f"{name}_piece{i}", uservert=piece.reshape(-1).tolist())
         body.add_geom(name=f"{name}_piece{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}_piece{i}",

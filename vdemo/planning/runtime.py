@@ -101,7 +101,7 @@ class Runtime:
         start, _ = self.robot.site_pose()
         q0 = self._hand_quat()
         dist = float(np.linalg.norm(np.asarray(pos) - start))
-        turn = 2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, body_quat))))))
+        turn = _rotation_deg(q0, body_quat)
         n = max(1, int(np.ceil(dist / (speed or self.cfg.move_speed))), int(np.ceil(turn / self.cfg.turn_speed_deg)))
         for i in range(1, max(max_decisions, n) + 1):
             a = _min_jerk(min(i / n, 1.0))
@@ -276,6 +276,8 @@ class Runtime:
         # skill's grip output carries no task information; the plan's release opens the hand
         ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps, hold_grip=self.cfg.place_holds_grip)
         self.robot_at = loc2 if ok else self.robot_at
+        if reason == "dropped":  # out of the hand: a replan reads where it lies
+            self.held = None
         return ok, reason
 
     def _in_place_region(self, obj: str, base_to_zone: np.ndarray) -> bool:
@@ -359,8 +361,13 @@ class Runtime:
         return result
 
 
+def _rotation_deg(q0, q1) -> float:
+    """Angle of the rotation between two unit quaternions."""
+    return float(2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, q1)))))))
+
+
 def _same_rotation(q0, q1, tol_deg: float = 0.5) -> bool:
-    return bool(2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, q1)))))) <= tol_deg)
+    return _rotation_deg(q0, q1) <= tol_deg
 
 
 def _min_jerk(t: float) -> float:
