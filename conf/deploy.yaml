@@ -31,6 +31,7 @@ runtime:
   lift_height: 0.2            # FACTS: lift 0.2 m before carrying
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
   pick_steps: 400
+  miss_patience: 60           # pickUp fails after this many decisions closed on nothing (0: never)
   place_steps: 400
   place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
   release_decisions: 10

@@ -211,11 +211,20 @@ class Runtime:
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
                                control_timestep=self.cfg.control_timestep)
 
+        missed = [0]
+
         def done(a):
             if a.grasped() and self.object_xyz(obj)[2] - z0 >= self.cfg.lift_success:
                 return True, ""
             if self.object_xyz(obj)[2] < -0.05:
                 return False, "object fell off the table"
+            # the hand closed beside the object and stays closed on nothing: the policy has no
+            # finger-width input to notice, and hovers until the step limit (traced on short
+            # objects' side grasps), often knocking the object over; end early, so that a
+            # replan can retry from the approach pose while the object still stands
+            missed[0] = missed[0] + 1 if a.closing and not any(a.robot.pad_contacts(a.geoms)) else 0
+            if self.cfg.miss_patience and missed[0] >= self.cfg.miss_patience:
+                return False, "closed on nothing"
             return None
 
         ok, reason = self._run_policy("pickUp", adapter, done, self.cfg.pick_steps)
