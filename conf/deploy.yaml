@@ -33,6 +33,7 @@ runtime:
   pick_steps: 400
   miss_patience: 60           # pickUp fails after this many decisions closed on nothing (0: never)
   place_steps: 400
+  place_speed_scale: 0.5      # place moves at this fraction of M_P and M_theta (1: as trained)
   place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
   release_decisions: 10
   retreat_distance: 0.08      # release backs the hand out this far along its approach axis

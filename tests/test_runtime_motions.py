@@ -110,3 +110,25 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
     rt.cfg.miss_patience = 0  # off: the step limit ends it
     outcome = rt.run_operator(("pickUp", "top", "target"))
     assert not outcome.success and outcome.reason == "step limit"
+
+
+def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
+    import vdemo.planning.runtime as runtime
+    from vdemo.planning.deploy import ScriptedStandIn, run_episode
+
+    built = []
+
+    class Recording(runtime.SkillAdapter):
+        def __init__(self, *args, **kw):
+            super().__init__(*args, **kw)
+            built.append((kw["layout"], self.max_t, self.max_r))
+
+    monkeypatch.setattr(runtime, "SkillAdapter", Recording)
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
+                                 "runtime.place_speed_scale=0.5"])
+    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": ScriptedStandIn("place", cfg, 0)}
+    result = run_episode(cfg, policies=policies)
+    r = cfg.runtime
+    assert ("grasp", r.max_translation, np.deg2rad(r.max_rotation_deg)) in built
+    assert ("place", 0.5 * r.max_translation, np.deg2rad(0.5 * r.max_rotation_deg)) in built
+    assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]

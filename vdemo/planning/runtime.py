@@ -253,9 +253,13 @@ class Runtime:
     def op_place(self, obj: str, loc1: str, loc2: str):
         spec = self.objects[obj]
         zone = np.array([*self.locations[loc2], box_floor_height()])
+        # place runs at place_speed_scale of the training step limits (M_P, M_theta): a glass
+        # held by its stem tips out of the fingers under the full-speed descent, as in a carry
+        slow = self.cfg.place_speed_scale
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="place", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=self._frame(zone[:2]),
-                               max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
+                               max_translation=slow * self.cfg.max_translation,
+                               max_rotation_deg=slow * self.cfg.max_rotation_deg,
                                control_timestep=self.cfg.control_timestep)
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
