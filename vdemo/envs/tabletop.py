@@ -29,17 +29,13 @@ class SceneObjects:
 
 
 def build_tabletop(rcfg, objects: list[tuple[str, ObjectSpec, tuple[float, float]]], box_xy,
-                   *, friction: float = 0.6, timestep: float = 0.002, noslip_iterations: int = 0) -> mujoco.MjSpec:
+                   *, friction: float = 0.6, timestep: float = 0.002) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.modelname = "vdemo_tabletop"
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
-    # MuJoCo's soft friction lets a held object creep out of the fingers under its weight
-    # (a top-held bottle slid 2 mm/s along the pads and fell during a carry); the noslip
-    # post-pass removes that creep, as real static friction has none
-    spec.option.noslip_iterations = noslip_iterations
     spec.visual.global_.offwidth, spec.visual.global_.offheight = 640, 480
     w = spec.worldbody
     w.add_light(pos=[0.5, 0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])

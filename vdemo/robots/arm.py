@@ -44,10 +44,6 @@ def load_robot_spec(rcfg) -> mujoco.MjSpec:
     if rcfg.get("gripper_gain") is not None:
         act.gainprm[0] = rcfg.gripper_gain
         act.biasprm[:3] = list(rcfg.gripper_bias)
-    if rcfg.get("gripper_ctrlrange") is not None:
-        act.ctrlrange = list(rcfg.gripper_ctrlrange)
-    if rcfg.get("gripper_forcerange") is not None:
-        act.forcerange = list(rcfg.gripper_forcerange)
     return spec
 
 
