@@ -117,14 +117,22 @@ class FirstObservation:
         return self.policy(observation, target_pose)
 
 
-class Fumble:
-    """A pickUp stand-in that never closes the gripper."""
+class Hold:
+    """A pickUp stand-in that keeps the hand still, open (``close=False``) or closed."""
+
+    def __init__(self, close: bool = False):
+        self.action = np.array([0, 0, 0, 1, 0, 0, 0, float(close)], np.float32)
 
     def reset(self, observation, target_pose):
         pass
 
     def __call__(self, observation, target_pose):
-        return np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32)
+        return self.action
+
+
+def Fumble():
+    """Never closes the gripper."""
+    return Hold(close=False)
 
 
 def test_runtime_detects_a_failed_operator_and_replans():

@@ -1,5 +1,6 @@
 import mujoco
 import numpy as np
+from test_deploy import Hold
 from test_grasp_yaw import _scene
 
 from vdemo.config import load_config
@@ -89,31 +90,21 @@ def test_carries_run_with_the_noslip_pass_and_the_skills_without():
     assert rt.model.opt.noslip_iterations == 0  # restored for the skill that follows
 
 
-class CloseOnNothing:
-    """A pickUp stand-in that closes the hand at once, far above the object, and stays."""
-
-    def reset(self, observation, target_pose):
-        pass
-
-    def __call__(self, observation, target_pose):
-        return np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32)
-
-
 def test_pick_up_that_stays_closed_on_nothing_fails_early():
     rt = _runtime()
-    rt.policies = {"pickUp": CloseOnNothing()}
+    rt.policies = {"pickUp": Hold(close=True)}  # closes at once, far above the object
     outcome = rt.run_operator(("pickUp", "top", "target"))
     assert not outcome.success and outcome.reason == "closed on nothing"
     assert outcome.decisions < rt.cfg.pick_steps  # ended by the monitor, not the step limit
     rt = _runtime()
-    rt.policies = {"pickUp": CloseOnNothing()}
+    rt.policies = {"pickUp": Hold(close=True)}
     rt.cfg.miss_patience = 0  # off: the step limit ends it
     outcome = rt.run_operator(("pickUp", "top", "target"))
     assert not outcome.success and outcome.reason == "step limit"
 
 
 def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
-    import vdemo.planning.runtime as runtime
+    from vdemo.planning import runtime
     from vdemo.planning.deploy import ScriptedStandIn, run_episode
 
     built = []

@@ -376,7 +376,7 @@ class Runtime:
 
 def _rotation_deg(q0, q1) -> float:
     """Angle of the rotation between two unit quaternions."""
-    return float(2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(q0, q1)))))))
+    return float(np.rad2deg(geo.quat_angle(geo.quat_mul(geo.quat_conj(np.asarray(q0)), np.asarray(q1)))))
 
 
 def _same_rotation(q0, q1, tol_deg: float = 0.5) -> bool:

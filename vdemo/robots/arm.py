@@ -123,18 +123,14 @@ class Robot:
         mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, self.cfg.home_key))
         mujoco.mj_forward(m, d)
         hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, self.cfg.ee_body)
-
-        def in_hand(b: int) -> bool:
-            while b > 0:
-                if b == hand:
-                    return True
-                b = m.body_parentid[b]
-            return False
-
+        bodies = {hand}
+        for b in range(hand + 1, m.nbody):  # MuJoCo numbers a parent before its children
+            if m.body_parentid[b] in bodies:
+                bodies.add(b)
         R = d.xmat[hand].reshape(3, 3) @ self._R_body_train  # columns: closing, across, -approach
         pts = []
         for g in range(m.ngeom):
-            if not in_hand(m.geom_bodyid[g]) or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
+            if m.geom_bodyid[g] not in bodies or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
                 continue
             if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
                 i = m.geom_dataid[g]
