@@ -39,6 +39,9 @@ def test_unknown_task_name_value_names_the_key():
         ("env.world.object_diameter=[0.03,0.09]", "env.world.object_diameter"),
         ("env.physics.timestep=0.004", "env.physics.control_timestep"),
         ("task.grasp_types=[top,diagonal]", "task.grasp_types"),
+        ("stage.focus.fraction=1.5", "stage.focus.fraction"),
+        ("stage.focus.object_height=[0.14,0.12]", "stage.focus.object_height"),
+        ("stage.focus.grasp_types=[diagonal]", "stage.focus.grasp_types"),
     ],
 )
 def test_out_of_range_values_name_the_key(override, key):

@@ -201,3 +201,26 @@ def test_frozen_normalisation_applies_to_demos(make_cfg):
     torch.manual_seed(1)
     seen = env.rollout(10, break_when_any_done=False)
     assert torch.allclose(norm(demo.clone())["observation"], seen["observation"], atol=1e-5)
+
+
+def test_focus_oversamples_heights_for_its_grasp_types(make_cfg):
+    dm = make_dm_env(make_cfg("stage.object_height=[0.03,0.05]", "stage.focus.object_height=[0.12,0.14]",
+                              "stage.focus.fraction=0.5", "stage.focus.grasp_types=[top]"), seed=0)
+    heights = {"top": [], "side": []}
+    for _ in range(60):
+        dm.reset()
+        heights[dm.task.grasp_type].append(2 * dm.task.start_height)
+    top, side = np.array(heights["top"]), np.array(heights["side"])
+    assert np.all((side >= 0.03) & (side <= 0.05))
+    focused = (top >= 0.12) & (top <= 0.14)
+    assert np.all(focused | (top <= 0.05))
+    assert 0.2 < focused.mean() < 0.8
+
+
+def test_focus_off_keeps_seeded_episodes(make_cfg):
+    def starts(*overrides):
+        dm = make_dm_env(make_cfg("stage.object_height=[0.03,0.14]", *overrides), seed=4)
+        return [(dm.reset(), dm.physics.data.qpos.copy(), dm.task.start_height)[1:] for _ in range(3)]
+
+    for (qa, ha), (qb, hb) in zip(starts(), starts("stage.focus.object_height=[0.12,0.14]", "stage.focus.fraction=0.0")):
+        assert np.array_equal(qa, qb) and ha == hb

@@ -128,11 +128,22 @@ class LessonConfig:
 
 
 @dataclass
+class FocusConfig:
+    """Oversampling of hard starts: this fraction of the episodes of the named grasp types
+    draws the object height from ``object_height`` instead of the stage's range."""
+
+    object_height: list[float] = field(default_factory=lambda: [0.08, 0.08])
+    fraction: float = 0.0  # 0: off (and no extra random draw, so seeded episodes keep)
+    grasp_types: list[str] = field(default_factory=lambda: list(GRASP_TYPES))
+
+
+@dataclass
 class StageConfig:
     name: str = MISSING
     object_height: list[float] = field(default_factory=lambda: [0.08, 0.08])
     phases: list[PhaseConfig] = field(default_factory=list)
     lessons: list[LessonConfig] = field(default_factory=list)  # empty: object_height throughout
+    focus: FocusConfig = field(default_factory=FocusConfig)
     init_from: str | None = None  # "latest:<task>/<stage>", a checkpoint path, or null
 
 
@@ -343,6 +354,11 @@ def validate(cfg: DictConfig) -> None:
     _interval(cfg, "env.world.object_diameter", 0.005, 0.05)  # the gripper opens 50 mm
     _interval(cfg, "env.world.object_mass", 1e-3, 5.0)
     _interval(cfg, "stage.object_height", 0.02, 0.3)
+    _interval(cfg, "stage.focus.object_height", 0.02, 0.3)
+    _range(cfg, "stage.focus.fraction", 0.0, 1.0)
+    for t in cfg.stage.focus.grasp_types:
+        if t not in GRASP_TYPES:
+            raise ConfigError(f"stage.focus.grasp_types: {t!r} is not one of {list(GRASP_TYPES)}")
     _box(cfg, "env.world.gripper_low", "env.world.gripper_high", 3)
     _box(cfg, "env.world.object_low", "env.world.object_high", 2)
     _box(cfg, "env.world.region_low", "env.world.region_high", 3)

@@ -38,7 +38,7 @@ class GraspTask(GripperTask):
         types = list(self.cfg.task.grasp_types)
         self.grasp_type = types[self.random.randint(len(types))]
         radius = self.random.uniform(*w.object_diameter) / 2
-        height = self.random.uniform(*stage.object_height)
+        height = self.random.uniform(*self._height_range(stage))
         physics.set_object(radius, height, self.random.uniform(*w.object_mass))
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
@@ -49,6 +49,12 @@ class GraspTask(GripperTask):
         self.g_signal = self.grasped = False
         self._lost = 0
         self._reward = 0.0
+
+    def _height_range(self, stage):
+        focus = stage.focus
+        if focus.fraction > 0 and self.grasp_type in focus.grasp_types and self.random.uniform() < focus.fraction:
+            return focus.object_height
+        return stage.object_height
 
     def type_matches(self, physics) -> bool:
         tilt = np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN))
