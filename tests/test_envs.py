@@ -3,6 +3,7 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
+from vdemo.config import ConfigError
 from vdemo.envs.make import build_physics, make_batched_env, make_dm_env, make_env
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 from vdemo.envs.place import PlaceTask
@@ -224,3 +225,16 @@ def test_focus_off_keeps_seeded_episodes(make_cfg):
 
     for (qa, ha), (qb, hb) in zip(starts(), starts("stage.focus.object_height=[0.12,0.14]", "stage.focus.fraction=0.0")):
         assert np.array_equal(qa, qb) and ha == hb
+
+
+def test_gripper_spawns_clear_above_tall_objects(make_cfg):
+    dm = make_dm_env(make_cfg("stage.object_height=[0.2,0.22]", "env.world.spawn_clearance=0.05"), seed=1)
+    for _ in range(20):
+        dm.reset()
+        top = 2 * dm.task.start_height
+        assert dm.physics.ee_pos()[2] >= top + 0.05 - 0.005  # the weld settles within mm
+
+
+def test_spawn_clearance_that_leaves_no_room_is_an_error(make_cfg):
+    with pytest.raises(ConfigError, match="spawn_clearance"):
+        make_cfg("stage.object_height=[0.2,0.3]", "env.world.spawn_clearance=0.1")

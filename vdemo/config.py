@@ -54,6 +54,9 @@ class WorldConfig:
     # End-effector spawn region (paper: 0.3 x 0.06 x 0.23 m above the table).
     gripper_low: list[float] = field(default_factory=lambda: [-0.15, -0.03, 0.15])
     gripper_high: list[float] = field(default_factory=lambda: [0.15, 0.03, 0.38])
+    # grasp: the spawn's floor rises to this far above the object's top (ours: the paper's
+    # floor of 0.15 m already clears its objects <= 0.14 m; taller ones would start in the hand)
+    spawn_clearance: float = 0.01
     # Object area on the table (paper: 0.6 x 0.297 m).
     object_low: list[float] = field(default_factory=lambda: [-0.3, -0.1485])
     object_high: list[float] = field(default_factory=lambda: [0.3, 0.1485])
@@ -360,6 +363,11 @@ def validate(cfg: DictConfig) -> None:
         if t not in GRASP_TYPES:
             raise ConfigError(f"stage.focus.grasp_types: {t!r} is not one of {list(GRASP_TYPES)}")
     _box(cfg, "env.world.gripper_low", "env.world.gripper_high", 3)
+    _range(cfg, "env.world.spawn_clearance", 0.0, 0.2)
+    tallest = max(cfg.stage.object_height[1], cfg.stage.focus.object_height[1] if cfg.stage.focus.fraction > 0 else 0.0)
+    if tallest + cfg.env.world.spawn_clearance > cfg.env.world.gripper_high[2]:
+        raise ConfigError(f"objects up to {tallest} m leave no spawn height under env.world.gripper_high[2]="
+                          f"{cfg.env.world.gripper_high[2]} with env.world.spawn_clearance={cfg.env.world.spawn_clearance}")
     _box(cfg, "env.world.object_low", "env.world.object_high", 2)
     _box(cfg, "env.world.region_low", "env.world.region_high", 3)
     _range(cfg, "task.max_steps", 1, None)
