@@ -254,3 +254,26 @@ def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": ScriptedStandIn("place", cfg, 0)}
     result = run_episode(cfg, policies=policies)
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+
+
+def test_side_descent_waits_for_the_hand_to_turn(scene):
+    robot, model, data, obj = scene
+
+    def adapter(min_tilt):
+        return SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
+                            grasp_type="side", frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
+                            max_rotation_deg=1.0, control_timestep=0.05, descend_min_tilt_deg=min_tilt)
+
+    down_and_along = np.array([0.003, 0, -0.003, 1, 0, 0, 0, 0], np.float32)  # within M_P
+    free, held = adapter(0.0), adapter(60.0)
+    assert held.tilt_deg() < 5.0  # the home pose points down
+    for a in (free, held):
+        before = a.target_pos.copy()
+        a.apply(down_and_along)
+        a.moved = a.target_pos - before
+    assert np.allclose(free.moved, [0.003, 0, -0.003])
+    assert np.allclose(held.moved, [0.003, 0, 0])  # along, not down
+    held.tilt_deg = lambda: 75.0  # turned past the limit: descends as trained
+    before = held.target_pos.copy()
+    held.apply(down_and_along)
+    assert np.allclose(held.target_pos - before, [0.003, 0, -0.003])

@@ -209,7 +209,8 @@ class Runtime:
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
-                               control_timestep=self.cfg.control_timestep)
+                               control_timestep=self.cfg.control_timestep,
+                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.side_descend_tilt_deg)
 
         missed = [0]
 

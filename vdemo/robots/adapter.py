@@ -44,7 +44,7 @@ class SkillFrame:
 class SkillAdapter:
     def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
                  zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
-                 control_timestep: float):
+                 control_timestep: float, descend_min_tilt_deg: float = 0.0):
         self.robot, self.model, self.data = robot, model, data
         self.layout = LAYOUTS[layout]
         self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj)
@@ -56,6 +56,7 @@ class SkillAdapter:
         self.max_t, self.max_r = max_translation, np.deg2rad(max_rotation_deg)
         self.substeps = max(1, round(control_timestep / model.opt.timestep))
         self.dt = control_timestep
+        self.descend_min_tilt = descend_min_tilt_deg
         self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
         self.target_pos = frame.pos_in(robot.ee_point())
         self.target_quat = frame.quat_in(robot.train_frame_quat())
@@ -94,6 +95,11 @@ class SkillAdapter:
             fields.update(corners=corners.reshape(-1), base_to_zone=(self.zone - lowest).mean(axis=0), zone_pos=self.zone)
         return self.layout.pack(fields)
 
+    def tilt_deg(self) -> float:
+        """Angle of the fingers' pointing direction from straight down."""
+        down = np.array([0.0, 0.0, -1.0])
+        return float(np.rad2deg(geo.tilt_from(geo.quat_to_mat(self.robot.train_frame_quat()) @ down, down)))
+
     def target_pose(self) -> np.ndarray:
         return np.concatenate([self.target_pos, self.target_quat]).astype(np.float32)
 
@@ -101,6 +107,8 @@ class SkillAdapter:
     def apply(self, action: np.ndarray) -> float:
         """One decision: move the target as the training env does, solve IK, step physics."""
         dp, dq, close = process_action(action, self.max_t, self.max_r)
+        if self.descend_min_tilt and self.tilt_deg() < self.descend_min_tilt:
+            dp[2] = max(dp[2], 0.0)  # hold the height until the hand has turned that far
         self.target_pos = self.target_pos + dp
         q = geo.quat_mul(self.target_quat, dq)
         self.target_quat = q / np.linalg.norm(q)
