@@ -31,7 +31,7 @@ runtime:
   lift_height: 0.2            # FACTS: lift 0.2 m before carrying
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
   pick_steps: 400
-  side_descend_tilt_deg: 0.0  # side pickUp: no descent until the hand has turned this far from down (0: off)
+  side_descend_tilt_deg: 45.0 # side pickUp: no descent until the hand has turned this far from down (0: off)
   miss_patience: 60           # pickUp fails after this many decisions closed on nothing (0: never)
   place_steps: 400
   place_speed_scale: 0.5      # place moves at this fraction of M_P and M_theta (1: as trained)

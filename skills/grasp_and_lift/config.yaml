@@ -16,6 +16,7 @@ task:
   zone_tolerance: 0.01
   zone_max_height: 0.15
   upright_max_deg: 10.0
+  place_shaping: 0.0
   grasp_states: data/grasp_states/scripted
   stage_phases: {}
   stage_init_from: {}
@@ -26,17 +27,19 @@ stage:
   - 0.03
   - 0.14
   phases:
-  - name: ppo_gail_1
-    frames: 20000000
+  - name: ppo_bc_focus2
+    frames: 2000000
     lr: 5.0e-05
-    gail: true
-    bc: false
-  - name: ppo_gail_2
-    frames: 20000000
-    lr: 1.0e-05
-    gail: true
-    bc: false
+    gail: false
+    bc: true
   lessons: []
+  focus:
+    object_height:
+    - 0.11
+    - 0.14
+    fraction: 0.5
+    grasp_types:
+    - top
   init_from: latest:grasp/fixed_height
 env:
   physics:
@@ -144,8 +147,8 @@ logger:
   checkpoint_every: 1
 preset:
   name: default
-  phase_frames: 500000
+  phase_frames: 2000000
 resume: false
-init_from: null
+init_from: runs/grasp_focus/final.pt
 seed: 0
 num_envs: 1
