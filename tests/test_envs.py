@@ -221,7 +221,11 @@ def test_focus_oversamples_heights_for_its_grasp_types(make_cfg):
 def test_focus_off_keeps_seeded_episodes(make_cfg):
     def starts(*overrides):
         dm = make_dm_env(make_cfg("stage.object_height=[0.03,0.14]", *overrides), seed=4)
-        return [(dm.reset(), dm.physics.data.qpos.copy(), dm.task.start_height)[1:] for _ in range(3)]
+        out = []
+        for _ in range(3):
+            dm.reset()
+            out.append((dm.physics.data.qpos.copy(), dm.task.start_height))
+        return out
 
     for (qa, ha), (qb, hb) in zip(starts(), starts("stage.focus.object_height=[0.12,0.14]", "stage.focus.fraction=0.0")):
         assert np.array_equal(qa, qb) and ha == hb

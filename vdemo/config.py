@@ -334,13 +334,17 @@ def _box(cfg: DictConfig, low: str, high: str, n: int):
         raise ConfigError(f"{low}={lo} is above {high}={hi}")
 
 
+def _grasp_types(cfg: DictConfig, key: str):
+    for t in OmegaConf.select(cfg, key):
+        if t not in GRASP_TYPES:
+            raise ConfigError(f"{key} contains {t!r}; allowed: {GRASP_TYPES}")
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` naming the first key whose value cannot work."""
     if cfg.task.name not in TASKS:
         raise ConfigError(f"task.name={cfg.task.name!r} is unknown; choose one of {TASKS}")
-    for t in cfg.task.grasp_types:
-        if t not in GRASP_TYPES:
-            raise ConfigError(f"task.grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
+    _grasp_types(cfg, "task.grasp_types")
     if len(cfg.task.grasp_types) == 0:
         raise ConfigError("task.grasp_types is empty")
     _range(cfg, "env.physics.timestep", 1e-4, 0.02)
@@ -359,9 +363,7 @@ def validate(cfg: DictConfig) -> None:
     _interval(cfg, "stage.object_height", 0.02, 0.3)
     _interval(cfg, "stage.focus.object_height", 0.02, 0.3)
     _range(cfg, "stage.focus.fraction", 0.0, 1.0)
-    for t in cfg.stage.focus.grasp_types:
-        if t not in GRASP_TYPES:
-            raise ConfigError(f"stage.focus.grasp_types: {t!r} is not one of {list(GRASP_TYPES)}")
+    _grasp_types(cfg, "stage.focus.grasp_types")
     _box(cfg, "env.world.gripper_low", "env.world.gripper_high", 3)
     _range(cfg, "env.world.spawn_clearance", 0.0, 0.2)
     tallest = max(cfg.stage.object_height[1], cfg.stage.focus.object_height[1] if cfg.stage.focus.fraction > 0 else 0.0)

@@ -91,9 +91,11 @@ class GripperTask(base.Task):
         self.target_pos = np.array(ee_pos, np.float64)
         self.target_quat = np.array(quat, np.float64)
 
-    def sample_gripper_position(self) -> np.ndarray:
+    def sample_gripper_position(self, min_height: float = 0.0) -> np.ndarray:
+        """Uniform in the spawn region, its floor raised to ``min_height`` where that is higher."""
         w = self.cfg.env.world
-        return self.random.uniform(w.gripper_low, w.gripper_high)
+        low = [w.gripper_low[0], w.gripper_low[1], max(w.gripper_low[2], min_height)]
+        return self.random.uniform(low, w.gripper_high)
 
     def out_of_region(self, physics) -> bool:
         """End effector outside the region (plus margin), or the object off the table."""

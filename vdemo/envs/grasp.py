@@ -43,18 +43,13 @@ class GraspTask(GripperTask):
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
-        self.start_episode(physics, self._spawn_above(height), [1, 0, 0, 0], FINGER_TRAVEL)
+        spawn = self.sample_gripper_position(min_height=height + w.spawn_clearance)
+        self.start_episode(physics, spawn, [1, 0, 0, 0], FINGER_TRAVEL)
         physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
         self.start_height = height / 2
         self.g_signal = self.grasped = False
         self._lost = 0
         self._reward = 0.0
-
-    def _spawn_above(self, height: float) -> np.ndarray:
-        w = self.cfg.env.world
-        low = list(w.gripper_low)
-        low[2] = max(low[2], height + w.spawn_clearance)
-        return self.random.uniform(low, w.gripper_high)
 
     def _height_range(self, stage):
         focus = stage.focus

@@ -97,8 +97,7 @@ class SkillAdapter:
 
     def tilt_deg(self) -> float:
         """Angle of the fingers' pointing direction from straight down."""
-        down = np.array([0.0, 0.0, -1.0])
-        return float(np.rad2deg(geo.tilt_from(geo.quat_to_mat(self.robot.train_frame_quat()) @ down, down)))
+        return float(np.rad2deg(geo.tilt_from(self.robot.approach_axis(), np.array([0.0, 0.0, -1.0]))))
 
     def target_pose(self) -> np.ndarray:
         return np.concatenate([self.target_pos, self.target_quat]).astype(np.float32)

@@ -175,6 +175,10 @@ class Robot:
         mujoco.mju_mat2Quat(q, R.reshape(-1))
         return q
 
+    def approach_axis(self) -> np.ndarray:
+        """Direction the fingers point along (the training frame's -z), as ``Physics.approach_axis``."""
+        return -(self.data.xmat[self.ids.ee_body].reshape(3, 3) @ self._R_body_train)[:, 2]
+
     def body_quat_from_train(self, q_train: np.ndarray) -> np.ndarray:
         """ee_body orientation whose training-frame orientation is ``q_train``."""
         R = geo.quat_to_mat(q_train) @ self._R_body_train.T
