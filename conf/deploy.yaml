@@ -32,6 +32,8 @@ runtime:
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
   pick_steps: 400
   side_descend_tilt_deg: 45.0 # side pickUp: no descent until the hand has turned this far from down (0: off)
+  top_close_centring: 0.005   # top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
+  top_pick_holds_grip: true   # top pickUp: the hand stays closed once both pads hold the object
   miss_patience: 60           # pickUp fails after this many decisions closed on nothing (0: never)
   place_steps: 400
   place_speed_scale: 0.5      # place moves at this fraction of M_P and M_theta (1: as trained)

@@ -277,3 +277,55 @@ def test_side_descent_waits_for_the_hand_to_turn(scene):
     before = held.target_pos.copy()
     held.apply(down_and_along)
     assert np.allclose(held.target_pos - before, [0.003, 0, -0.003])
+
+
+def _top_adapter(scene, **kw):
+    robot, model, data, obj = scene
+    return SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
+                        grasp_type="top", frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
+                        max_rotation_deg=1.0, control_timestep=0.05, **kw)
+
+
+CLOSE_IN_PLACE = np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32)
+OPEN_IN_PLACE = np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32)
+
+
+def test_top_grasp_closes_only_once_the_object_is_centred(scene):
+    free, centring = _top_adapter(scene), _top_adapter(scene, close_centring=0.005)
+    free.apply(CLOSE_IN_PLACE)
+    assert free.closing  # off: closes where the policy asks
+    gap = lambda: np.hypot(*[o for o, _ in centring.offset_in_pad_plane()])
+    before, target = gap(), centring.target_pos.copy()
+    assert before > 0.005  # the home pose is far from the object
+    centring.apply(CLOSE_IN_PLACE)
+    assert not centring.closing and not centring.robot.gripper_commanded_closed()
+    moved = centring.target_pos - target
+    assert np.linalg.norm(moved) == pytest.approx(0.005) and abs(moved[2]) < 1e-5  # M_P, in the pads' plane
+    assert gap() < before  # toward the object's centre
+    centring.offset_in_pad_plane = lambda: [(0.004, np.array([1.0, 0, 0])), (-0.003, np.array([0, 1.0, 0]))]
+    centring.apply(CLOSE_IN_PLACE)
+    assert centring.closing  # within 5 mm on both axes: closes
+
+
+def test_top_grasp_centring_gives_up_after_a_bounded_wait(scene):
+    from vdemo.robots.adapter import MAX_CENTRING_DECISIONS
+
+    a = _top_adapter(scene, close_centring=0.005)
+    a.offset_in_pad_plane = lambda: [(0.05, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # never reached
+    for _ in range(MAX_CENTRING_DECISIONS):
+        a.apply(CLOSE_IN_PLACE)
+        assert not a.closing
+    a.apply(CLOSE_IN_PLACE)
+    assert a.closing
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_top_pick_up_keeps_a_grasped_object(scene, hold):
+    a = _top_adapter(scene, hold_when_grasped=hold)
+    a.apply(CLOSE_IN_PLACE)
+    a.grasped = lambda: True  # both pads on the object
+    a.apply(OPEN_IN_PLACE)
+    assert a.closing == hold and a.robot.gripper_commanded_closed() == hold
+    a.grasped = lambda: False  # not held: the policy's command passes
+    a.apply(OPEN_IN_PLACE)
+    assert not a.closing

@@ -210,7 +210,9 @@ class Runtime:
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
                                control_timestep=self.cfg.control_timestep,
-                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.side_descend_tilt_deg)
+                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.side_descend_tilt_deg,
+                               close_centring=self.cfg.top_close_centring if mode == "top" else 0.0,
+                               hold_when_grasped=mode == "top" and self.cfg.top_pick_holds_grip)
 
         missed = [0]
 
