@@ -34,20 +34,15 @@ def main(cfg: DictConfig) -> None:
         bar = tqdm(total=total, desc="pick_and_place")
         df = ev.pick_and_place_rows(cfg, list(cfg.objects), list(cfg.modes), cfg.seeds, cfg.episodes,
                                     progress=keep, operators=operators)
-        table = ev.pick_and_place_table(df)
     elif cfg.experiment == "clear_and_place":
         bar = tqdm(total=len(cfg.obstacle_counts) * cfg.seeds * cfg.episodes, desc="clear_and_place")
         df = ev.clear_and_place_rows(cfg, list(cfg.obstacle_counts), cfg.seeds, cfg.episodes,
                                      progress=keep, operators=operators)
-        table = ev.clear_and_place_table(df)
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
-    df.to_csv(out / "results.csv", index=False)
+    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy)
     partial.unlink(missing_ok=True)
-    pd.DataFrame(operators).to_csv(out / "operators.csv", index=False)
-    (out / "table.md").write_text(f"policy={cfg.policy}\n\n{table}\n")
-    ev.bar_chart(df, cfg.experiment, out / "chart.png")
     print(table)
     print(f"wrote {out}/results.csv, operators.csv, table.md, chart.png")
 

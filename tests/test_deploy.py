@@ -2,6 +2,7 @@ import mujoco
 import numpy as np
 import pytest
 from conftest import ROOT
+import pandas as pd
 from omegaconf import OmegaConf
 
 from vdemo.envs.objects import revolution_mesh, sample_object, water_bottle_profile
@@ -233,8 +234,6 @@ def test_place_holds_the_grip_when_configured(hold):
 
 
 def test_pick_and_place_table_reports_task_success_with_replans():
-    import pandas as pd
-
     from vdemo.planning.evaluation import pick_and_place_table
 
     # two seeds, one episode each: the first pickUp failed, a replan then finished the task
@@ -329,3 +328,48 @@ def test_top_pick_up_keeps_a_grasped_object(scene, hold):
     a.grasped = lambda: False  # not held: the policy's command passes
     a.apply(OPEN_IN_PLACE)
     assert not a.closing
+
+
+def _pnp_run(folder, objects, policy="skills"):
+    from vdemo.planning.evaluation import write_tables
+
+    rows = [dict(object=o, mode="top", seed=s, episode=e, success=(s + e) % 3 > 0, failed="",
+                 pickUp=True, move=True, place=(s + e) % 3 > 0, release=(s + e) % 3 > 0)
+            for o in objects for s in range(2) for e in range(3)]
+    ops = pd.DataFrame([dict(object=r["object"], seed=r["seed"], episode=r["episode"], step="pickUp(top, target)") for r in rows])
+    write_tables("pick_and_place", pd.DataFrame(rows), ops, folder, policy)
+    return pd.DataFrame(rows)
+
+
+def _combine(*folders):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "scripts/combine_task_tables.py", *map(str, folders)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_combined_task_tables_equal_one_run(tmp_path):
+    whole = _pnp_run(tmp_path / "whole", ["cylinder", "cube"])
+    _pnp_run(tmp_path / "a", ["cylinder"])
+    _pnp_run(tmp_path / "b", ["cube"])
+    out = _combine(tmp_path / "out", tmp_path / "a", tmp_path / "b")
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "out" / "table.md").read_text() == (tmp_path / "whole" / "table.md").read_text()
+    assert len(pd.read_csv(tmp_path / "out" / "operators.csv")) == len(whole)
+    assert (tmp_path / "out" / "chart.png").stat().st_size > 0
+
+
+def test_combining_task_tables_refuses_overlap_and_mixed_inputs(tmp_path):
+    from vdemo.planning.evaluation import combine_runs
+
+    _pnp_run(tmp_path / "a", ["cylinder"])
+    _pnp_run(tmp_path / "b", ["cylinder", "cube"])
+    _pnp_run(tmp_path / "c", ["cube"], policy="scripted")
+    with pytest.raises(ValueError, match="more than one run"):
+        combine_runs([tmp_path / "a", tmp_path / "b"])
+    out = _combine(tmp_path / "out", tmp_path / "a", tmp_path / "c")
+    assert out.returncode != 0 and "different policies" in out.stderr
+    (tmp_path / "d").mkdir()
+    with pytest.raises(FileNotFoundError, match="no results.csv"):
+        combine_runs([tmp_path / "a", tmp_path / "d"])

@@ -4,6 +4,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -109,6 +111,53 @@ def clear_and_place_table(df: pd.DataFrame) -> str:
         p = PAPER_CAP.get(int(n), ("?", "?"))
         lines.append(f"| {n} | {ci(per_seed['success'])} | {ci(per_seed['cleared'])} | {p[0]} / {p[1]} |")
     return "\n".join(lines)
+
+
+EPISODE_KEYS = {"pick_and_place": ["object", "mode", "seed", "episode"], "clear_and_place": ["obstacles", "seed", "episode"]}
+
+
+def combine_runs(run_dirs) -> tuple[str, pd.DataFrame, pd.DataFrame]:
+    """The results.csv and operators.csv of several evaluate_tasks runs of one experiment (a
+    table split with multirun), as (experiment, episodes, operators). An episode found in two
+    runs, runs of both experiments, or a run without results.csv is an error."""
+    episodes, operators = [], []
+    for run in map(Path, run_dirs):
+        if not (run / "results.csv").exists():
+            raise FileNotFoundError(f"{run}: no results.csv (an unfinished run keeps results.partial.csv)")
+        episodes.append(pd.read_csv(run / "results.csv"))
+        if (run / "operators.csv").exists():
+            operators.append(pd.read_csv(run / "operators.csv"))
+    if not episodes:
+        raise ValueError("no run folders given")
+    kinds = {"pick_and_place" if "object" in df.columns else "clear_and_place" for df in episodes}
+    if len(kinds) != 1:
+        raise ValueError(f"runs of different experiments: {sorted(kinds)}")
+    experiment = kinds.pop()
+    df = pd.concat(episodes, ignore_index=True)
+    twice = df[df.duplicated(EPISODE_KEYS[experiment], keep=False)]
+    if len(twice):
+        raise ValueError(f"{len(twice)} episode rows appear in more than one run, e.g. {twice.iloc[0][EPISODE_KEYS[experiment]].to_dict()}")
+    return experiment, df, pd.concat(operators, ignore_index=True) if operators else pd.DataFrame()
+
+
+def run_policy(run) -> str:
+    """The policy an evaluate_tasks run used, from the first line of its table.md."""
+    first = (Path(run) / "table.md").read_text().splitlines()[0] if (Path(run) / "table.md").exists() else ""
+    if not first.startswith("policy="):
+        raise ValueError(f"{run}: table.md does not start with 'policy=...'")
+    return first.removeprefix("policy=")
+
+
+def write_tables(experiment: str, df: pd.DataFrame, operators: pd.DataFrame, out, policy: str) -> str:
+    """results.csv, operators.csv, table.md and chart.png in ``out``; returns the table."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    table = pick_and_place_table(df) if experiment == "pick_and_place" else clear_and_place_table(df)
+    df.to_csv(out / "results.csv", index=False)
+    operators.to_csv(out / "operators.csv", index=False)
+    (out / "table.md").write_text(f"policy={policy}\n\n{table}\n")
+    bar_chart(df, experiment, out / "chart.png")
+    return table
 
 
 def bar_chart(df: pd.DataFrame, experiment: str, path) -> None:
