@@ -1,8 +1,8 @@
 import mujoco
 import numpy as np
+import pandas as pd
 import pytest
 from conftest import ROOT
-import pandas as pd
 from omegaconf import OmegaConf
 
 from vdemo.envs.objects import revolution_mesh, sample_object, water_bottle_profile
@@ -245,7 +245,11 @@ def test_pick_and_place_table_reports_task_success_with_replans():
 
 def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     """G can flicker off (one pad touching) while the object is still carried."""
-    from vdemo.planning.deploy import ScriptedStandIn, compose_deploy_config, run_episode
+    from vdemo.planning.deploy import (
+        ScriptedStandIn,
+        compose_deploy_config,
+        run_episode,
+    )
 
     real = SkillAdapter.grasped
     monkeypatch.setattr(SkillAdapter, "grasped", lambda self: False if self.layout.name == "place" else real(self))
@@ -346,7 +350,7 @@ def _combine(*folders):
     import sys
 
     return subprocess.run([sys.executable, "scripts/combine_task_tables.py", *map(str, folders)], cwd=ROOT,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, check=False)
 
 
 def test_combined_task_tables_equal_one_run(tmp_path):
