@@ -14,9 +14,9 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from vdemo.config import repo_path
-from vdemo.training.evaluate import evaluate
+from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.package import load_skill_policy
-from vdemo.training.policy import load_policy, with_task
+from vdemo.training.policy import load_policy
 
 
 def main(argv: list[str]) -> None:
@@ -28,16 +28,15 @@ def main(argv: list[str]) -> None:
         skill_dir = repo_path(f"skills/{opts.get('skill', 'grasp_and_lift')}")
         policy, cfg = load_skill_policy(skill_dir)
         out = skill_dir / "evaluation.json"
-    if cfg.task.name == "grasp":
-        cfg = with_task(cfg, grasp_types=["top", "side"])
-        cfg.stage.object_height = list(opts.get("object_height", [0.03, 0.14]))  # the full range
+    cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
         from vdemo.envs.grasp_states import load_grasp_states
 
         path = repo_path(opts.get("grasp_states", "skills/place/grasp_states"))
         states = load_grasp_states(path if path.is_dir() else repo_path(cfg.task.grasp_states))
-    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)), grasp_states=states)
+    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)), grasp_states=states,
+                      first_seed=int(opts.get("first_seed", 0)))
     for kind, r in report.items():
         print(f"{kind}: {100 * r['mean']:.1f}% +- {100 * r['ci95']:.1f} (95% CI over {r['seeds']} seeds x {r['episodes']} episodes)")
     Path(out).write_text(json.dumps(report, indent=1))

@@ -47,3 +47,18 @@ def test_evaluate_tasks_writes_tables(tmp_path):
     ops = pd.read_csv(tmp_path / "operators.csv")
     assert list(ops["step"].str.split("(").str[0][:5]) == ["move", "pickUp", "move", "place", "release"]
     assert "| cylinder | top |" in (tmp_path / "table.md").read_text() and (tmp_path / "chart.png").is_file()
+
+
+def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
+    out = run("scripts/train.py", "task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false",
+              "logger.snapshot_every=3", f"hydra.run.dir={tmp_path}", "seed=0")
+    assert out.returncode == 0, out.stderr
+    sel = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "grasp_types=[top]")
+    assert sel.returncode == 0, sel.stderr
+    import pandas as pd
+
+    df = pd.read_csv(tmp_path / "selection.csv")
+    assert sorted(df["checkpoint"].map(lambda p: p.rsplit("/", 1)[-1])) == ["final.pt", "snapshot_00003.pt", "snapshot_00006.pt"]
+    assert df["mean"].is_monotonic_decreasing and "best:" in sel.stdout
+    bad = run("scripts/select_checkpoint.py", str(tmp_path), "episode=1")
+    assert bad.returncode != 0 and "unknown option" in bad.stderr

@@ -77,3 +77,21 @@ def test_policy_grasp_states_feed_place(tmp_path):
                                                     max_episodes=2)
     assert episodes == 2 and records == []  # an untrained policy does not grasp; nothing is faked
     assert torch.isfinite(ckpt.load(result["final"])["agent"]["norm"]["mean"]).all()
+
+
+def test_snapshots_are_kept_every_n_updates(tmp_path):
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY, "logger.snapshot_every=2"])
+    train(cfg, tmp_path)
+    snaps = sorted(p.name for p in tmp_path.glob("snapshot_*.pt"))
+    assert snaps == ["snapshot_00002.pt", "snapshot_00004.pt", "snapshot_00006.pt"]
+    assert ckpt.load(tmp_path / snaps[0])["state"]["update"] == 2
+
+
+def test_selection_uses_its_own_seeds(monkeypatch):
+    from vdemo.training import evaluate as ev
+
+    seen = []
+    monkeypatch.setattr(ev, "run_episodes", lambda policy, cfg, episodes, seed, states=None: seen.append(seed) or [True])
+    cfg = load_config(["task=grasp"])
+    ev.evaluate(None, ev.evaluation_config(cfg, grasp_types=("top",)), 1, 2, first_seed=100)
+    assert seen == [100, 101]

@@ -202,6 +202,7 @@ class CollectorConfig:
 class LoggerConfig:
     progress: bool = True
     checkpoint_every: int = 1  # updates between checkpoints
+    snapshot_every: int = 0  # updates between kept snapshot_<update>.pt (0: none); scripts/select_checkpoint.py ranks them
 
 
 @dataclass

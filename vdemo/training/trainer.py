@@ -32,6 +32,7 @@ from vdemo.training import checkpoint as ckpt
 from vdemo.training.agent import Agent, set_lr
 
 CHECKPOINT, FINAL, METRICS = "checkpoint.pt", "final.pt", "metrics.csv"
+SNAPSHOT = "snapshot_"  # + the update number: weights kept along a phase, to select from
 
 
 def make_train_env(cfg, num_envs: int, grasp_states=None):
@@ -176,6 +177,10 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
                 write_metrics(rows, run_dir)
                 ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
                                   "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+            if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
+                ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state),
+                                  "config": OmegaConf.to_container(cfg, resolve=True)},
+                                 run_dir / f"{SNAPSHOT}{state['update']:05d}.pt")
             if stop_after is not None and state["update"] >= stop_after:
                 collector.shutdown()
                 env.close()
