@@ -62,3 +62,18 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     assert df["mean"].is_monotonic_decreasing and "best:" in sel.stdout
     bad = run("scripts/select_checkpoint.py", str(tmp_path), "episode=1")
     assert bad.returncode != 0 and "unknown option" in bad.stderr
+    # the chosen snapshot packages with the run's metrics cut at its update
+    skill = tmp_path / "skill"
+    skill.mkdir()
+    (skill / "skill.yaml").write_text((ROOT / "skills" / "grasp_and_lift" / "skill.yaml").read_text())
+    pkg = run("scripts/package_skill.py", "skill=grasp_and_lift", f"runs=[{tmp_path}]",
+              f"checkpoint={tmp_path / 'snapshot_00003.pt'}", f"out={skill}")
+    assert pkg.returncode == 0, pkg.stderr
+    import torch
+
+    kept = pd.read_csv(skill / f"metrics_0_{tmp_path.name}.csv")
+    assert list(kept["update"]) == [1, 2, 3]
+    snap = torch.load(tmp_path / "snapshot_00003.pt", weights_only=False)["agent"]["policy"]
+    packaged = torch.load(skill / "policy.pt", weights_only=False)["policy"]
+    assert all(torch.equal(snap[k], packaged[k]) for k in snap)
+    assert (skill / "training_curves.png").is_file()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import torch
@@ -18,17 +17,31 @@ from vdemo.training import checkpoint as ckpt
 ARTIFACTS = {"policy": "policy.pt", "normalizer": "normalizer.pt", "config": "config.yaml", "metrics": "metrics.json"}
 
 
-def package_run(run_dirs: list[Path], skill_dir: Path, metrics: dict) -> Path:
-    """``run_dirs``: the stages of this skill in training order; the last one's final weights."""
-    final = ckpt.load(Path(run_dirs[-1]) / "final.pt")
+def run_metrics(run_dirs: list[Path], last_update: int | None = None) -> list:
+    """Each run's metrics.csv; the last run's cut at ``last_update`` (packaged weights that
+    are a snapshot, not the run's end)."""
+    import pandas as pd
+
+    frames = [pd.read_csv(Path(run) / "metrics.csv") for run in run_dirs]
+    if last_update is not None:
+        frames[-1] = frames[-1][frames[-1]["update"] <= last_update]
+    return frames
+
+
+def package_run(run_dirs: list[Path], skill_dir: Path, metrics: dict, weights: Path | None = None) -> Path:
+    """``run_dirs``: the stages of this skill in training order. The weights are the last
+    run's final.pt, or ``weights`` (e.g. a snapshot chosen by select_checkpoint.py), whose
+    update cuts the last run's copied metrics."""
+    final = ckpt.load(Path(weights) if weights is not None else Path(run_dirs[-1]) / "final.pt")
     agent = final["agent"]
     skill_dir.mkdir(parents=True, exist_ok=True)
     torch.save({"obs_size": agent["obs_size"], "policy": agent["policy"],
                 "hidden": list(final["config"]["algo"]["ppo"]["hidden"])}, skill_dir / ARTIFACTS["policy"])
     torch.save(agent["norm"], skill_dir / ARTIFACTS["normalizer"])
     (skill_dir / ARTIFACTS["config"]).write_text(OmegaConf.to_yaml(OmegaConf.create(final["config"])))
-    for i, run in enumerate(run_dirs):
-        shutil.copy(Path(run) / "metrics.csv", skill_dir / f"metrics_{i}_{Path(run).name}.csv")
+    last_update = final["state"]["update"] if weights is not None else None
+    for i, (run, df) in enumerate(zip(run_dirs, run_metrics(run_dirs, last_update))):
+        df.to_csv(skill_dir / f"metrics_{i}_{Path(run).name}.csv", index=False)
     (skill_dir / ARTIFACTS["metrics"]).write_text(json.dumps(metrics, indent=1))
     spec_path = skill_dir / SPEC
     spec = yaml.safe_load(spec_path.read_text())
