@@ -29,10 +29,11 @@ def main(argv: list[str]) -> None:
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + ([run / FINAL] if (run / FINAL).exists() else [])
     if not paths:
         raise SystemExit(f"{run}: no {SNAPSHOT}*.pt or {FINAL} (train with logger.snapshot_every=N)")
-    if int(opts.get("first_seed", 100)) < 5:
+    first_seed = int(opts.get("first_seed", 100))
+    if first_seed < 5:
         print("warning: selecting on seeds that evaluate.py reports on (0-4 by default)")
-    df = rank_checkpoints(paths, int(opts.get("episodes", 200)), int(opts.get("seeds", 1)),
-                          int(opts.get("first_seed", 100)), tuple(opts.get("grasp_types", ["top", "side"])))
+    df = rank_checkpoints(paths, int(opts.get("episodes", 200)), int(opts.get("seeds", 1)), first_seed,
+                          tuple(opts.get("grasp_types", ["top", "side"])))
     df.to_csv(run / "selection.csv", index=False)
     print(df.to_string(index=False))
     print(f"best: {df.iloc[0]['checkpoint']}; wrote {run / 'selection.csv'}")

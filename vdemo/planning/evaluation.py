@@ -138,9 +138,9 @@ def combine_runs(run_dirs) -> tuple[str, pd.DataFrame, pd.DataFrame]:
     if len(twice):
         raise ValueError(f"{len(twice)} episode rows appear in more than one run, e.g. {twice.iloc[0][EPISODE_KEYS[experiment]].to_dict()}")
     if experiment == "pick_and_place":  # the paper's row order: objects as in its tables, top before lat
-        objects = list(dict.fromkeys(o for o, _ in PAPER_PNP))
-        rank = lambda col: col.map(lambda v: (objects + ["top", "lat"]).index(v) if v in objects + ["top", "lat"] else 99)
-        df = df.sort_values(["object", "mode"], key=rank, kind="stable", ignore_index=True)
+        order = {v: i for i, v in enumerate([*dict.fromkeys(o for o, _ in PAPER_PNP), "top", "lat"])}
+        df = df.sort_values(["object", "mode"], key=lambda col: col.map(lambda v: order.get(v, len(order))),
+                            kind="stable", ignore_index=True)
     return experiment, df, pd.concat(operators, ignore_index=True) if operators else pd.DataFrame()
 
 

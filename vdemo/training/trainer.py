@@ -77,6 +77,13 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
 
     state = {"phase": 0, "update": 0, "phase_frames": 0, "lesson": 0}
     rows: list[dict] = []
+
+    def save(name: str, resumable: bool = False) -> Path:
+        """Weights, normaliser, optimisers, progress and config; ``resumable`` adds the RNG."""
+        payload = {"agent": agent.state_dict(), "state": dict(state), "config": OmegaConf.to_container(cfg, resolve=True)}
+        if resumable:
+            payload["torch_rng"] = torch.get_rng_state()
+        return ckpt.save_atomic(payload, run_dir / name)
     if cfg.resume and (run_dir / CHECKPOINT).is_file():
         saved = ckpt.load(run_dir / CHECKPOINT)
         agent.load_state_dict(saved["agent"])
@@ -175,12 +182,9 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
             bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
             if state["update"] % cfg.logger.checkpoint_every == 0:
                 write_metrics(rows, run_dir)
-                ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
-                                  "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+                save(CHECKPOINT, resumable=True)
             if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
-                ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state),
-                                  "config": OmegaConf.to_container(cfg, resolve=True)},
-                                 run_dir / f"{SNAPSHOT}{state['update']:05d}.pt")
+                save(f"{SNAPSHOT}{state['update']:05d}.pt")
             if stop_after is not None and state["update"] >= stop_after:
                 collector.shutdown()
                 env.close()
@@ -188,14 +192,11 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
             t_collect = time.perf_counter()
         bar.close()
         collector.shutdown()
-        ckpt.save_atomic({"agent": agent.state_dict(), "config": OmegaConf.to_container(cfg, resolve=True)},
-                         run_dir / f"phase{phase_index}_{phase.name}.pt")
+        save(f"phase{phase_index}_{phase.name}.pt")
         state.update(phase=phase_index + 1, phase_frames=0)
     write_metrics(rows, run_dir)
-    final = ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state),
-                              "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / FINAL)
-    ckpt.save_atomic({"agent": agent.state_dict(), "state": dict(state), "torch_rng": torch.get_rng_state(),
-                      "config": OmegaConf.to_container(cfg, resolve=True)}, run_dir / CHECKPOINT)
+    final = save(FINAL)
+    save(CHECKPOINT, resumable=True)
     ckpt.register_latest(cfg.task.name, cfg.stage.name, final)
     env.close()
     return {"final": str(final), "updates": state["update"], "rows": rows}
