@@ -3,6 +3,7 @@
     python scripts/evaluate.py skill=grasp_and_lift episodes=200 seeds=5
     python scripts/evaluate.py checkpoint=runs/x/final.pt episodes=50 seeds=2
     python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
+    python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
 
 Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint).
 """
@@ -25,7 +26,7 @@ def main(argv: list[str]) -> None:
         policy, cfg = load_policy(repo_path(opts.checkpoint))
         out = repo_path(opts.checkpoint).parent / "evaluation.json"
     else:
-        skill_dir = repo_path(f"skills/{opts.get('skill', 'grasp_and_lift')}")
+        skill_dir = repo_path(opts.get("skills", "skills")) / opts.get("skill", "grasp_and_lift")
         policy, cfg = load_skill_policy(skill_dir)
         out = skill_dir / "evaluation.json"
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))

@@ -1,25 +1,43 @@
-"""Write the grasp end-state dataset the place task starts from, using the scripted operator.
+"""Write the grasp end-state dataset the place task starts from: the scripted operator's, or a
+trained grasp policy's successful grasps (a checkpoint or a packaged skill folder).
 
     python scripts/make_grasp_states.py n=200 out=data/grasp_states/scripted
+    python scripts/make_grasp_states.py n=500 policy=skills/grasp_and_lift out=runs/states seed=7
 """
 
 import sys
+from pathlib import Path
 
 from omegaconf import OmegaConf
 
 from vdemo.collectors.end_states import collect_grasp_end_states
-from vdemo.config import load_config
+from vdemo.config import load_config, repo_path
 from vdemo.envs.grasp_states import save_grasp_states
+
+OPTIONS = ("n", "out", "policy")
 
 
 def main(argv: list[str]) -> None:
-    opts = OmegaConf.from_dotlist([a for a in argv if a.split("=")[0] in ("n", "out")])
-    rest = [a for a in argv if a.split("=")[0] not in ("n", "out")]
+    opts = OmegaConf.from_dotlist([a for a in argv if a.split("=")[0] in OPTIONS])
+    rest = [a for a in argv if a.split("=")[0] not in OPTIONS]
     cfg = load_config(["task=grasp", "stage=random_height", *rest])
     n = int(opts.get("n", 200))
     out = opts.get("out", "data/grasp_states/scripted")
-    records, episodes = collect_grasp_end_states(cfg, n, seed=int(cfg.seed))
-    save_grasp_states(out, records, source=f"scripted operator, {n} successes in {episodes} episodes")
+    if opts.get("policy"):
+        from vdemo.training.package import load_skill_policy
+        from vdemo.training.place_starts import collect_policy_grasp_states
+        from vdemo.training.policy import load_policy
+
+        source = repo_path(opts.policy)
+        policy, _ = load_skill_policy(source) if Path(source).is_dir() else load_policy(source)
+        records, episodes = collect_policy_grasp_states(policy, cfg, n, seed=int(cfg.seed) * 10_000)
+        label = f"policy {opts.policy}"
+    else:
+        records, episodes = collect_grasp_end_states(cfg, n, seed=int(cfg.seed))
+        label = "scripted operator"
+    if not records:
+        raise SystemExit(f"{label} succeeded in none of {episodes} episodes")
+    save_grasp_states(out, records, source=f"{label}, {len(records)} successes in {episodes} episodes")
     print(f"wrote {len(records)} grasp end states ({episodes} episodes) to {out}")
 
 

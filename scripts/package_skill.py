@@ -7,6 +7,8 @@ config, per-stage metrics, training curves) and mark its spec as trained.
 ``checkpoint``: weights other than the last run's final.pt (a snapshot chosen by
 select_checkpoint.py); the last run's metrics then end at that snapshot's update.
 ``out``: a skill folder other than skills/<skill> (a copy to try before packaging).
+``grasp_type``: these weights act for that grasp type only (grasp_and_lift; written to
+``<skill folder>/<grasp_type>/``); the skill's own weights stay for the other type.
 """
 
 import subprocess
@@ -20,16 +22,17 @@ from vdemo.training.package import package_run
 
 def main(argv: list[str]) -> None:
     opts = OmegaConf.from_dotlist(argv)
-    unknown = set(opts) - {"skill", "runs", "checkpoint", "out"}
+    unknown = set(opts) - {"skill", "runs", "checkpoint", "out", "grasp_type"}
     if unknown:
-        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose skill, runs, checkpoint, out")
+        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose skill, runs, checkpoint, out, grasp_type")
     runs = [repo_path(r) for r in opts.runs]
     skill_dir = repo_path(opts.get("out") or f"skills/{opts.skill}")
-    package_run(runs, skill_dir, weights=repo_path(opts.checkpoint) if opts.get("checkpoint") else None)
-    curves = [skill_dir / f"metrics_{i}_{run.name}.csv" for i, run in enumerate(runs)]
+    out = package_run(runs, skill_dir, weights=repo_path(opts.checkpoint) if opts.get("checkpoint") else None,
+                      grasp_type=opts.get("grasp_type"))
+    curves = [out / f"metrics_{i}_{run.name}.csv" for i, run in enumerate(runs)]
     subprocess.run([sys.executable, str(repo_path("scripts/plot_training.py")), *map(str, curves),
-                    f"out={skill_dir / 'training_curves.png'}"], check=True)
-    print(f"packaged {skill_dir}")
+                    f"out={out / 'training_curves.png'}"], check=True)
+    print(f"packaged {out}")
 
 
 if __name__ == "__main__":

@@ -146,3 +146,28 @@ def test_t_interval():
     mean, half = t_interval([0.9, 1.0, 0.95, 0.85, 1.0])
     assert mean == pytest.approx(0.94)
     assert half == pytest.approx(2.7764 * 0.0651920 / math.sqrt(5), rel=1e-3)
+
+
+def test_grasp_type_router_answers_with_each_types_net(tmp_path):
+    from vdemo.envs.observations import GRASP_LAYOUT
+    from vdemo.objectives.models import PolicyNet, RunningNorm
+    from vdemo.objectives.routing import GraspTypeRouter
+    from vdemo.training.export import export_onnx
+
+    size = GRASP_LAYOUT.size
+    nets = {t: PolicyNet(RunningNorm(size), size, [16]) for t in ("top", "side")}
+    router = GraspTypeRouter(nets).eval()  # a training-mode norm would update on every call
+    obs = torch.randn(6, size)
+    obs[:, GRASP_LAYOUT.slice("grasp_type")] = torch.tensor([[1.0, 0.0], [0.0, 1.0]]).repeat(3, 1)
+    loc, scale, logit = router(obs)
+    for t, rows in (("top", [0, 2, 4]), ("side", [1, 3, 5])):
+        want = nets[t](obs[rows])
+        assert torch.allclose(loc[rows], want[0]) and torch.allclose(logit[rows], want[2])
+    one = router(obs[1])  # a single observation, as deployment calls it
+    assert torch.allclose(one[0], nets["side"](obs[1])[0])
+    with pytest.raises(ValueError, match="grasp type"):
+        GraspTypeRouter({"top": nets["top"]})
+    ort = pytest.importorskip("onnxruntime")
+    path = export_onnx(router, size, tmp_path / "r.onnx")
+    move, _ = ort.InferenceSession(str(path)).run(None, {"observation": obs.numpy()})
+    assert torch.allclose(torch.from_numpy(move), loc.detach(), atol=1e-5)

@@ -77,3 +77,33 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     packaged = torch.load(skill / "policy.pt", weights_only=False)["policy"]
     assert all(torch.equal(snap[k], packaged[k]) for k in snap)
     assert (skill / "training_curves.png").is_file()
+    # final.pt acts for top grasps only; the snapshot stays for side grasps
+    route = run("scripts/package_skill.py", "skill=grasp_and_lift", f"runs=[{tmp_path}]", "grasp_type=top", f"out={skill}")
+    assert route.returncode == 0, route.stderr
+    from tensordict import TensorDict
+    from tensordict.nn import InteractionType, set_interaction_type
+
+    from vdemo.envs.observations import GRASP_LAYOUT
+    from vdemo.training.package import load_skill_policy
+    from vdemo.training.policy import load_policy
+
+    routed, _ = load_skill_policy(skill)
+    obs = torch.randn(4, GRASP_LAYOUT.size)
+    obs[:, GRASP_LAYOUT.slice("grasp_type")] = torch.tensor([[1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 1.0]])
+    with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+        got = routed(TensorDict({"observation": obs}, [4]))["action", "move"]
+        for path, rows in ((tmp_path / "final.pt", [0, 2]), (tmp_path / "snapshot_00003.pt", [1, 3])):
+            want = load_policy(path)[0](TensorDict({"observation": obs}, [4]))["action", "move"]
+            assert torch.allclose(got[rows], want[rows])
+    ev = run("scripts/evaluate.py", "skill=skill", f"skills={tmp_path}", "episodes=1", "seeds=1")
+    assert ev.returncode == 0, ev.stderr
+    assert "top:" in ev.stdout and "side:" in ev.stdout
+
+
+def test_make_grasp_states_from_a_packaged_skill(tmp_path):
+    out = run("scripts/make_grasp_states.py", "n=2", "policy=skills/grasp_and_lift", f"out={tmp_path / 's'}")
+    assert out.returncode == 0, out.stderr
+    from vdemo.envs.grasp_states import load_grasp_states
+
+    assert load_grasp_states(tmp_path / "s").shape == (2,)
+    assert "policy skills/grasp_and_lift" in (tmp_path / "s" / "info.json").read_text()

@@ -95,3 +95,22 @@ def test_selection_uses_its_own_seeds(monkeypatch):
     cfg = load_config(["task=grasp"])
     ev.evaluate(None, ev.evaluation_config(cfg, grasp_types=("top",)), 1, 2, first_seed=100)
     assert seen == [100, 101]
+
+
+@pytest.mark.parametrize("routes, error, match", [({"diagonal": "top"}, ValueError, "by_grasp_type"),
+                                                   ({"top": "top"}, FileNotFoundError, "no policy.pt")])
+def test_a_bad_grasp_type_route_is_a_clear_error(tmp_path, routes, error, match):
+    import shutil
+
+    import yaml
+
+    from conftest import ROOT
+    from vdemo.training.package import load_skill_policy
+
+    skill = tmp_path / "grasp_and_lift"
+    shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("top", "*.csv", "*.png", "*.onnx"))
+    spec = yaml.safe_load((skill / "skill.yaml").read_text())
+    spec["implementation"]["by_grasp_type"] = routes
+    (skill / "skill.yaml").write_text(yaml.safe_dump(spec))
+    with pytest.raises(error, match=match):
+        load_skill_policy(skill)

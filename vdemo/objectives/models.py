@@ -85,8 +85,13 @@ class PolicyNet(nn.Module):
 
 
 def make_actor(norm: RunningNorm, obs_size: int, hidden, init_log_std: float = 0.0) -> ProbabilisticActor:
+    return actor_for(PolicyNet(norm, obs_size, hidden, init_log_std))
+
+
+def actor_for(net: nn.Module) -> ProbabilisticActor:
+    """The probabilistic actor around a net with ``PolicyNet``'s outputs (loc, scale, logit)."""
     module = TensorDictModule(
-        PolicyNet(norm, obs_size, hidden, init_log_std), in_keys=["observation"],
+        net, in_keys=["observation"],
         out_keys=[("params", "move", "loc"), ("params", "move", "scale"), ("params", "grip", "logits")],
     )
     return ProbabilisticActor(

@@ -9,8 +9,9 @@ import torch
 import yaml
 from omegaconf import OmegaConf
 
-from vdemo.config import config_from_dict
-from vdemo.objectives.models import RunningNorm, make_actor
+from vdemo.config import GRASP_TYPES, config_from_dict
+from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
+from vdemo.objectives.routing import GraspTypeRouter
 from vdemo.planning.repository import SPEC
 from vdemo.training import checkpoint as ckpt
 
@@ -31,47 +32,76 @@ def stage_summary(run_dirs: list[Path], frames: list) -> dict:
     return {"phases": stages, "total_frames": sum(st["frames"] for st in stages), "total_wall_time_s": total_wall}
 
 
-def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = None) -> Path:
+def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = None, grasp_type: str | None = None) -> Path:
     """``run_dirs``: the stages of this skill in training order. The weights are the last
     run's final.pt, or ``weights`` (e.g. a snapshot chosen by select_checkpoint.py); then the
-    last run's metrics end at that snapshot's update."""
+    last run's metrics end at that snapshot's update. ``grasp_type``: these weights act for
+    that grasp type only (sub-folder ``<grasp_type>/``, spec ``by_grasp_type``); the skill's
+    own weights stay for the other type."""
     import pandas as pd
 
+    spec_path = Path(skill_dir) / SPEC
+    spec = yaml.safe_load(spec_path.read_text())
+    out = Path(skill_dir)
+    if grasp_type is not None:
+        if grasp_type not in GRASP_TYPES:
+            raise ValueError(f"grasp_type={grasp_type!r}: choose one of {GRASP_TYPES}")
+        if not spec["implementation"].get("trained"):
+            raise ValueError(f"{skill_dir}: package the skill's own weights before a grasp type's")
+        out = out / grasp_type
     final = ckpt.load(Path(weights) if weights is not None else Path(run_dirs[-1]) / "final.pt")
     agent = final["agent"]
-    skill_dir.mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     torch.save({"obs_size": agent["obs_size"], "policy": agent["policy"],
-                "hidden": list(final["config"]["algo"]["ppo"]["hidden"])}, skill_dir / ARTIFACTS["policy"])
-    torch.save(agent["norm"], skill_dir / ARTIFACTS["normalizer"])
-    (skill_dir / ARTIFACTS["config"]).write_text(OmegaConf.to_yaml(OmegaConf.create(final["config"])))
+                "hidden": list(final["config"]["algo"]["ppo"]["hidden"])}, out / ARTIFACTS["policy"])
+    torch.save(agent["norm"], out / ARTIFACTS["normalizer"])
+    (out / ARTIFACTS["config"]).write_text(OmegaConf.to_yaml(OmegaConf.create(final["config"])))
     frames = [pd.read_csv(Path(run) / "metrics.csv") for run in run_dirs]
     if weights is not None:
         frames[-1] = frames[-1][frames[-1]["update"] <= final["state"]["update"]]
     for i, (run, df) in enumerate(zip(run_dirs, frames)):
-        df.to_csv(skill_dir / f"metrics_{i}_{Path(run).name}.csv", index=False)
+        df.to_csv(out / f"metrics_{i}_{Path(run).name}.csv", index=False)
     metrics = stage_summary(run_dirs, frames)
     if weights is not None:
         metrics["weights"] = f"{Path(weights).parent.name}/{Path(weights).name}"  # run folder / snapshot
-    (skill_dir / ARTIFACTS["metrics"]).write_text(json.dumps(metrics, indent=1))
-    spec_path = skill_dir / SPEC
-    spec = yaml.safe_load(spec_path.read_text())
-    spec["implementation"].update(trained=True, artifacts=dict(ARTIFACTS))
+    (out / ARTIFACTS["metrics"]).write_text(json.dumps(metrics, indent=1))
+    if grasp_type is None:
+        spec["implementation"].update(trained=True, artifacts=dict(ARTIFACTS))
+    else:
+        spec["implementation"].setdefault("by_grasp_type", {})[grasp_type] = grasp_type
     spec_path.write_text(yaml.safe_dump(spec, sort_keys=False))
-    return skill_dir
+    return out
+
+
+def _load_net(folder: Path, artifacts: dict):
+    saved = torch.load(folder / artifacts["policy"], map_location="cpu")
+    norm = RunningNorm(saved["obs_size"])
+    net = PolicyNet(norm, saved["obs_size"], saved["hidden"])
+    net.load_state_dict(saved["policy"])  # the norm is a submodule: its statistics come next
+    norm.load_state_dict(torch.load(folder / artifacts["normalizer"], map_location="cpu"))
+    return net
 
 
 def load_skill_policy(skill_dir: Path):
-    """(actor, training config) from a packaged skill folder."""
+    """(actor, training config) from a packaged skill folder. A spec's
+    ``implementation.by_grasp_type`` ({grasp type: sub-folder}) gives those grasp types
+    their own weights (``GraspTypeRouter``); the folder's own weights act for the others."""
     skill_dir = Path(skill_dir)
     spec = yaml.safe_load((skill_dir / SPEC).read_text())
     impl = spec["implementation"]
     if not impl.get("trained"):
         raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
-    saved = torch.load(skill_dir / impl["artifacts"]["policy"], map_location="cpu")
-    cfg = config_from_dict(yaml.safe_load((skill_dir / impl["artifacts"]["config"]).read_text()))
-    norm = RunningNorm(saved["obs_size"])
-    actor = make_actor(norm, saved["obs_size"], saved["hidden"])
-    actor.module[0].module.load_state_dict(saved["policy"])
-    norm.load_state_dict(torch.load(skill_dir / impl["artifacts"]["normalizer"], map_location="cpu"))
+    artifacts = impl["artifacts"]
+    cfg = config_from_dict(yaml.safe_load((skill_dir / artifacts["config"]).read_text()))
+    net = _load_net(skill_dir, artifacts)
+    routes = impl.get("by_grasp_type") or {}
+    if routes:
+        if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
+            raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
+        for t, sub in routes.items():
+            if not (skill_dir / sub / artifacts["policy"]).is_file():
+                raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {skill_dir / sub}, which has no {artifacts['policy']}")
+        net = GraspTypeRouter({t: _load_net(skill_dir / routes[t], artifacts) if t in routes else net for t in GRASP_TYPES})
+    actor = actor_for(net)
     actor.eval()
     return actor, cfg
