@@ -114,3 +114,12 @@ def test_a_bad_grasp_type_route_is_a_clear_error(tmp_path, routes, error, match)
     (skill / "skill.yaml").write_text(yaml.safe_dump(spec))
     with pytest.raises(error, match=match):
         load_skill_policy(skill)
+
+
+def test_place_starts_from_a_packaged_grasp_skill(tmp_path):
+    from vdemo.training.place_starts import grasp_states_for_place
+
+    cfg = load_config(["task=place", "task.grasp_policy=skills/grasp_and_lift"])
+    states = grasp_states_for_place(cfg, tmp_path, n=2)
+    assert states.shape == (2,)
+    assert "skills/grasp_and_lift" in (tmp_path / "grasp_states" / "info.json").read_text()

@@ -118,7 +118,7 @@ class TaskConfig:
     # task-specific training: phases (and start) that replace a stage's for this task
     stage_phases: dict[str, list[PhaseConfig]] = field(default_factory=dict)
     stage_init_from: dict[str, str | None] = field(default_factory=dict)
-    grasp_policy: str | None = None  # place: checkpoint whose successful grasps start episodes
+    grasp_policy: str | None = None  # place: checkpoint or skill folder whose successful grasps start episodes
 
 
 @dataclass

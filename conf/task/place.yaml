@@ -20,4 +20,4 @@ stage_phases:
     - {name: ppo_gail_1, frames: 20000000, lr: 5.0e-5, gail: true, bc: false}
 stage_init_from:
   random_height: null
-grasp_policy: latest:grasp/random_height   # whose successful grasps give the starts
+grasp_policy: latest:grasp/random_height   # whose successful grasps give the starts (checkpoint, latest:..., or a skill folder)

@@ -34,8 +34,15 @@ def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
         return load_grasp_states(out)
     if cfg.task.grasp_policy is None:
         return load_grasp_states(repo_path(cfg.task.grasp_states))
-    source = ckpt.resolve(cfg.task.grasp_policy)
-    policy, _ = load_policy(source)  # its env: the grasp task over the full height range
+    spec = str(cfg.task.grasp_policy)
+    if not spec.startswith("latest:") and repo_path(spec).is_dir():  # a packaged skill, e.g. skills/grasp_and_lift
+        from vdemo.training.package import load_skill_policy
+
+        source = repo_path(spec)
+        policy, _ = load_skill_policy(source)
+    else:
+        source = ckpt.resolve(spec)
+        policy, _ = load_policy(source)  # its env: the grasp task over the full height range
     grasp_cfg = load_config(["task=grasp", "stage=random_height", f"seed={cfg.seed}"])
     records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000)
     if not records:
