@@ -28,3 +28,5 @@ implementation:
     normalizer: normalizer.pt
     config: config.yaml
     metrics: metrics.json
+  by_grasp_type:
+    top: top
