@@ -20,14 +20,14 @@ task:
   grasp_states: data/grasp_states/scripted
   stage_phases:
     random_height:
-    - name: ppo_bc_demos200
+    - name: ppo_bc_route
       frames: 1000000
-      lr: 0.0001
+      lr: 5.0e-05
       gail: false
       bc: true
   stage_init_from:
     random_height: null
-  grasp_policy: latest:grasp/random_height
+  grasp_policy: runs/skills_route/grasp_and_lift
 stage:
   name: random_height
   object_height:
@@ -45,6 +45,14 @@ stage:
     gail: true
     bc: false
   lessons: []
+  focus:
+    object_height:
+    - 0.08
+    - 0.08
+    fraction: 0.0
+    grasp_types:
+    - top
+    - side
   init_from: latest:grasp/fixed_height
 env:
   physics:
@@ -67,6 +75,7 @@ env:
     - 0.15
     - 0.03
     - 0.38
+    spawn_clearance: 0.01
     object_low:
     - -0.3
     - -0.1485
@@ -150,10 +159,11 @@ collector:
 logger:
   progress: true
   checkpoint_every: 1
+  snapshot_every: 8
 preset:
   name: default
   phase_frames: 1000000
 resume: false
-init_from: runs/place_v4/final.pt
+init_from: runs/place_s72/final.pt
 seed: 0
 num_envs: 1
