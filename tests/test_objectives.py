@@ -162,9 +162,10 @@ def test_grasp_type_router_answers_with_each_types_net(tmp_path):
     loc, scale, logit = router(obs)
     for t, rows in (("top", [0, 2, 4]), ("side", [1, 3, 5])):
         want = nets[t](obs[rows])
-        assert torch.allclose(loc[rows], want[0]) and torch.allclose(logit[rows], want[2])
+        # a sub-batch runs other matmul kernels: equal to float rounding, not bit for bit
+        assert torch.allclose(loc[rows], want[0], atol=1e-6) and torch.allclose(logit[rows], want[2], atol=1e-6)
     one = router(obs[1])  # a single observation, as deployment calls it
-    assert torch.allclose(one[0], nets["side"](obs[1])[0])
+    assert torch.allclose(one[0], nets["side"](obs[1])[0], atol=1e-6)
     with pytest.raises(ValueError, match="grasp type"):
         GraspTypeRouter({"top": nets["top"]})
     ort = pytest.importorskip("onnxruntime")

@@ -94,7 +94,7 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
         got = routed(TensorDict({"observation": obs}, [4]))["action", "move"]
         for path, rows in ((tmp_path / "final.pt", [0, 2]), (tmp_path / "snapshot_00003.pt", [1, 3])):
             want = load_policy(path)[0](TensorDict({"observation": obs}, [4]))["action", "move"]
-            assert torch.allclose(got[rows], want[rows])
+            assert torch.allclose(got[rows], want[rows], atol=1e-6)
     ev = run("scripts/evaluate.py", "skill=skill", f"skills={tmp_path}", "episodes=1", "seeds=1")
     assert ev.returncode == 0, ev.stderr
     assert "top:" in ev.stdout and "side:" in ev.stdout
