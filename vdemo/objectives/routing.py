@@ -22,8 +22,7 @@ from vdemo.envs.observations import GRASP_LAYOUT
 class GraspTypeRouter(nn.Module):
     def __init__(self, nets: dict[str, nn.Module]):
         super().__init__()
-        unknown = set(nets) - set(GRASP_TYPES)
-        if unknown or set(nets) != set(GRASP_TYPES):
+        if set(nets) != set(GRASP_TYPES):
             raise ValueError(f"a net per grasp type {GRASP_TYPES} is needed; got {sorted(nets)}")
         self.nets = nn.ModuleDict({t: nets[t] for t in GRASP_TYPES})
         self.type_slice = GRASP_LAYOUT.slice("grasp_type")
