@@ -1,17 +1,16 @@
 """Write the grasp end-state dataset the place task starts from: the scripted operator's, or a
-trained grasp policy's successful grasps (a checkpoint or a packaged skill folder).
+trained grasp policy's successful grasps (a checkpoint, latest:<task>/<stage>, or a skill folder).
 
     python scripts/make_grasp_states.py n=200 out=data/grasp_states/scripted
     python scripts/make_grasp_states.py n=500 policy=skills/grasp_and_lift out=runs/states seed=7
 """
 
 import sys
-from pathlib import Path
 
 from omegaconf import OmegaConf
 
 from vdemo.collectors.end_states import collect_grasp_end_states
-from vdemo.config import load_config, repo_path
+from vdemo.config import load_config
 from vdemo.envs.grasp_states import save_grasp_states
 
 OPTIONS = ("n", "out", "policy")
@@ -24,12 +23,12 @@ def main(argv: list[str]) -> None:
     n = int(opts.get("n", 200))
     out = opts.get("out", "data/grasp_states/scripted")
     if opts.get("policy"):
-        from vdemo.training.package import load_skill_policy
-        from vdemo.training.place_starts import collect_policy_grasp_states
-        from vdemo.training.policy import load_policy
+        from vdemo.training.place_starts import (
+            collect_policy_grasp_states,
+            load_grasp_policy,
+        )
 
-        source = repo_path(opts.policy)
-        policy, _ = load_skill_policy(source) if Path(source).is_dir() else load_policy(source)
+        policy, _ = load_grasp_policy(str(opts.policy))
         records, episodes = collect_policy_grasp_states(policy, cfg, n, seed=int(cfg.seed) * 10_000)
         label = f"policy {opts.policy}"
     else:

@@ -27,6 +27,16 @@ def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_ep
     return records, episodes
 
 
+def load_grasp_policy(spec: str):
+    """(actor, its path) from a checkpoint, ``latest:<task>/<stage>`` or a packaged skill folder."""
+    if not spec.startswith("latest:") and repo_path(spec).is_dir():  # e.g. skills/grasp_and_lift
+        from vdemo.training.package import load_skill_policy
+
+        return load_skill_policy(repo_path(spec))[0], repo_path(spec)
+    source = ckpt.resolve(spec)
+    return load_policy(source)[0], source
+
+
 def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
     """The dataset place training starts from, built once per run into its folder."""
     out = Path(run_dir) / "grasp_states"
@@ -34,15 +44,7 @@ def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
         return load_grasp_states(out)
     if cfg.task.grasp_policy is None:
         return load_grasp_states(repo_path(cfg.task.grasp_states))
-    spec = str(cfg.task.grasp_policy)
-    if not spec.startswith("latest:") and repo_path(spec).is_dir():  # a packaged skill, e.g. skills/grasp_and_lift
-        from vdemo.training.package import load_skill_policy
-
-        source = repo_path(spec)
-        policy, _ = load_skill_policy(source)
-    else:
-        source = ckpt.resolve(spec)
-        policy, _ = load_policy(source)  # its env: the grasp task over the full height range
+    policy, source = load_grasp_policy(str(cfg.task.grasp_policy))
     grasp_cfg = load_config(["task=grasp", "stage=random_height", f"seed={cfg.seed}"])
     records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000)
     if not records:
