@@ -159,7 +159,7 @@ def test_grasp_type_router_answers_with_each_types_net(tmp_path):
     router = GraspTypeRouter(nets).eval()  # a training-mode norm would update on every call
     obs = torch.randn(6, size)
     obs[:, GRASP_LAYOUT.slice("grasp_type")] = torch.tensor([[1.0, 0.0], [0.0, 1.0]]).repeat(3, 1)
-    loc, scale, logit = router(obs)
+    loc, _, logit = router(obs)
     for t, rows in (("top", [0, 2, 4]), ("side", [1, 3, 5])):
         want = nets[t](obs[rows])
         # a sub-batch runs other matmul kernels: equal to float rounding, not bit for bit
