@@ -5,7 +5,8 @@
     python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
 
-Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint).
+Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint), or
+to ``out=`` (e.g. a figure on other seeds or starts, without replacing the skill's own).
 """
 
 import json
@@ -19,9 +20,14 @@ from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.package import load_skill_policy
 from vdemo.training.policy import load_policy
 
+OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out")
+
 
 def main(argv: list[str]) -> None:
     opts = OmegaConf.from_dotlist(argv)
+    unknown = set(opts) - set(OPTIONS)
+    if unknown:
+        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose {', '.join(OPTIONS)}")
     if "checkpoint" in opts:
         policy, cfg = load_policy(repo_path(opts.checkpoint))
         out = repo_path(opts.checkpoint).parent / "evaluation.json"
@@ -40,6 +46,7 @@ def main(argv: list[str]) -> None:
                       first_seed=int(opts.get("first_seed", 0)))
     for kind, r in report.items():
         print(f"{kind}: {100 * r['mean']:.1f}% +- {100 * r['ci95']:.1f} (95% CI over {r['seeds']} seeds x {r['episodes']} episodes)")
+    out = repo_path(opts.out) if "out" in opts else out
     Path(out).write_text(json.dumps(report, indent=1))
     print(f"wrote {out}")
 

@@ -95,9 +95,12 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
         for path, rows in ((tmp_path / "final.pt", [0, 2]), (tmp_path / "snapshot_00003.pt", [1, 3])):
             want = load_policy(path)[0](TensorDict({"observation": obs}, [4]))["action", "move"]
             assert torch.allclose(got[rows], want[rows], atol=1e-6)
-    ev = run("scripts/evaluate.py", "skill=skill", f"skills={tmp_path}", "episodes=1", "seeds=1")
+    ev = run("scripts/evaluate.py", "skill=skill", f"skills={tmp_path}", "episodes=1", "seeds=1", f"out={tmp_path / 'ev.json'}")
     assert ev.returncode == 0, ev.stderr
     assert "top:" in ev.stdout and "side:" in ev.stdout
+    assert (tmp_path / "ev.json").is_file() and not (skill / "evaluation.json").exists()
+    bad = run("scripts/evaluate.py", "skill=skill", f"skills={tmp_path}", "episode=1")
+    assert bad.returncode != 0 and "unknown option" in bad.stderr
 
 
 def test_make_grasp_states_from_a_packaged_skill(tmp_path):

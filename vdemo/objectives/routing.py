@@ -29,6 +29,8 @@ class GraspTypeRouter(nn.Module):
 
     def forward(self, obs):
         which = obs[..., self.type_slice].argmax(-1, keepdim=True)  # index into GRASP_TYPES
+        # every net answers and torch.where picks: no data-dependent branch, so a batch may mix
+        # types and the ONNX graph is static (two 3x512 MLPs a decision is cheap beside physics)
         outs = [net(obs) for net in self.nets.values()]
         chosen = list(outs[0])
         for i, out in enumerate(outs[1:], start=1):

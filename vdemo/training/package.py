@@ -93,15 +93,17 @@ def load_skill_policy(skill_dir: Path):
         raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
     artifacts = impl["artifacts"]
     cfg = config_from_dict(yaml.safe_load((skill_dir / artifacts["config"]).read_text()))
-    net = _load_net(skill_dir, artifacts)
     routes = impl.get("by_grasp_type") or {}
-    if routes:
+    if not routes:
+        actor = actor_for(_load_net(skill_dir, artifacts))
+    else:
         if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
             raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
         for t, sub in routes.items():
             if not (skill_dir / sub / artifacts["policy"]).is_file():
                 raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {skill_dir / sub}, which has no {artifacts['policy']}")
-        net = GraspTypeRouter({t: _load_net(skill_dir / routes[t], artifacts) if t in routes else net for t in GRASP_TYPES})
-    actor = actor_for(net)
+        own = _load_net(skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
+        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir / routes[t], artifacts) if t in routes else own
+                                           for t in GRASP_TYPES}))
     actor.eval()
     return actor, cfg
