@@ -3,32 +3,35 @@
 Phases as the stage lists them (PPO+GAIL+BC, then PPO+GAIL), each from the previous one's
 weights; ``stage=random_height`` starts from the latest ``fixed_height`` run; ``task=place``
 starts episodes from successful grasps of the latest trained grasp policy.
-``hydra.run.dir=<run> resume=true`` continues a killed run.
+``hydra.run.dir=<run> resume=true`` continues a killed run; a folder that holds a run is
+refused unless ``resume=true`` or ``overwrite=true``.
 """
 
+import sys
 from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from vdemo.config import register_configs, validate
-from vdemo.training.place_starts import grasp_states_for_place
+from vdemo.config import ConfigError, register_configs, validate
 from vdemo.training.trainer import train
-
-register_configs()
 
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    validate(cfg)
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    states = grasp_states_for_place(cfg, run_dir) if cfg.task.name == "place" else None
-    result = train(cfg, run_dir, grasp_states=states)
+    try:
+        validate(cfg)
+        result = train(cfg, Path(HydraConfig.get().runtime.output_dir))
+    except ConfigError as err:
+        sys.exit(f"error: {err}")
     last = result["rows"][-1] if result["rows"] else {}
     print(f"done: {result['updates']} updates, final checkpoint {result['final']}, "
           f"recent success {last.get('success_recent', float('nan')):.3f}")
+    if not result["registered"]:
+        sys.exit(f"error: the run is degenerate ({result['problem']}); kept, but not registered as latest")
 
 
 if __name__ == "__main__":
+    register_configs()
     main()

@@ -253,7 +253,8 @@ class VdemoConfig:
     collector: CollectorConfig = field(default_factory=CollectorConfig)
     logger: LoggerConfig = field(default_factory=LoggerConfig)
     preset: PresetConfig = field(default_factory=PresetConfig)
-    resume: bool = False
+    resume: bool = False  # continue the run in hydra.run.dir from its checkpoint.pt
+    overwrite: bool = False  # replace the run in hydra.run.dir (refused otherwise)
     init_from: str | None = None  # overrides stage.init_from
     seed: int = 0
     num_envs: int = 1

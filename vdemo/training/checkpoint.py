@@ -1,12 +1,15 @@
-"""Atomic checkpoints and the "latest result" registry used by ``init_from: latest:<task>/<stage>``."""
+"""Atomic checkpoints and the "latest result" registry used by ``init_from: latest:<task>/<stage>``.
+
+A checkpoint holds tensors and plain containers only (the config as a dict), so it loads
+with ``weights_only=True``: a crafted ``.pt`` cannot run code here.
+"""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-import torch
-
+from vdemo import storage
 from vdemo.config import ConfigError, repo_path
 
 REGISTRY = "runs/latest"  # VDEMO_REGISTRY overrides it (tests point it at a temporary folder)
@@ -17,31 +20,23 @@ def registry_root() -> Path:
 
 
 def save_atomic(obj, path: str | Path) -> Path:
-    """torch.save to a temporary file, then rename: a killed run never leaves half a file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
-    return path
+    return storage.save_torch_atomic(obj, path)
 
 
 def load(path: str | Path) -> dict:
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"checkpoint {path} not found")
     try:
-        return torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as err:  # any failure means an unreadable checkpoint
-        raise ConfigError(f"checkpoint {path} cannot be read: {err}") from err
+        saved = storage.load_torch(path, "checkpoint")
+    except storage.StorageError as err:
+        raise ConfigError(str(err)) from None
+    if not isinstance(saved, dict) or "agent" not in saved or "config" not in saved:
+        raise ConfigError(f"checkpoint {path} is not a vdemo training checkpoint (no agent and config)")
+    return saved
 
 
 def register_latest(task: str, stage: str, checkpoint: Path) -> None:
     entry = registry_root() / task / stage
     entry.parent.mkdir(parents=True, exist_ok=True)
-    tmp = entry.with_name(f".{entry.name}.tmp")
-    tmp.write_text(str(Path(checkpoint).resolve()))
-    os.replace(tmp, entry)
+    storage.write_text_atomic(entry, str(Path(checkpoint).resolve()))
 
 
 def resolve(spec: str | None) -> Path | None:

@@ -3,7 +3,8 @@ step per minibatch, then a BC step; log, checkpoint, switch lessons.
 
 Reads top to bottom in build order, like TorchRL's sota PPO script: env and demos, agent,
 losses, then the loop. ``resume=true`` restarts from ``checkpoint.pt`` in the run folder at
-the saved phase and update, so no update is lost or repeated.
+the saved phase and update, so no update is lost or repeated; ``run_folder`` decides whether
+the folder may be written and whether the finished run may become ``latest``.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from torchrl.collectors import Collector
 from torchrl.envs import RewardSum, TransformedEnv
 from tqdm import tqdm
 
+from vdemo import storage
 from vdemo.collectors.demos import DemoDataset, demo_buffer
 from vdemo.config import repo_path, stage_plan
 from vdemo.envs.make import make_dm_env
@@ -29,10 +31,11 @@ from vdemo.objectives.action_scaling import NormalizedMove, env_to_policy, move_
 from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
 from vdemo.objectives.models import MOVE
 from vdemo.training import checkpoint as ckpt
+from vdemo.training import run_folder
 from vdemo.training.agent import Agent, set_lr
+from vdemo.training.place_starts import grasp_states_for_place
+from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
 
-CHECKPOINT, FINAL, METRICS = "checkpoint.pt", "final.pt", "metrics.csv"
-SNAPSHOT = "snapshot_"  # + the update number: weights kept along a phase, to select from
 
 
 def make_train_env(cfg, num_envs: int, grasp_states=None):
@@ -62,10 +65,18 @@ def set_lesson(env, lesson) -> None:
 
 
 def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = None) -> dict:
-    """Train every phase of the stage; ``stop_after`` ends the run after that many updates
-    without finishing it (what a kill does; tests use it to check ``resume``)."""
+    """Train every phase of the stage into ``run_dir``; ``stop_after`` ends the run after that
+    many updates without finishing it (what a kill does; tests use it to check ``resume``).
+    Place runs start from grasp end states (``grasp_states``, else built into the run folder)."""
     run_dir = Path(run_dir)
     phases, init_from = stage_plan(cfg)
+    with run_folder.claim(cfg, run_dir) as saved:
+        if grasp_states is None and cfg.task.name == "place":
+            grasp_states = grasp_states_for_place(cfg, run_dir)
+        return _train(cfg, run_dir, phases, init_from, saved, grasp_states, stop_after)
+
+
+def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after) -> dict:
     torch.manual_seed(cfg.seed)
     c, algo = cfg.collector, cfg.algo
     env = make_train_env(cfg, c.num_envs, grasp_states)
@@ -74,132 +85,152 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
     demos, n_demo = load_demos(cfg, layout)
     agent = Agent(layout.size, algo)
     losses = make_losses(agent.actor, agent.critic, agent.discriminator, algo)
+    lessons = list(cfg.stage.lessons)
+    outcomes: deque = deque(maxlen=max([lesson.min_episodes for lesson in lessons] + [100]))
 
     state = {"phase": 0, "update": 0, "phase_frames": 0, "lesson": 0}
     rows: list[dict] = []
 
     def save(name: str, resumable: bool = False) -> Path:
-        """Weights, normaliser, optimisers, progress and config; ``resumable`` adds the RNG."""
+        """Weights, normaliser, optimisers, progress and config; ``resumable`` adds the RNG
+        and the lesson's recent outcomes."""
         payload = {"agent": agent.state_dict(), "state": dict(state), "config": OmegaConf.to_container(cfg, resolve=True)}
         if resumable:
             payload["torch_rng"] = torch.get_rng_state()
+            payload["outcomes"] = [bool(o) for o in outcomes]
         return ckpt.save_atomic(payload, run_dir / name)
-    if cfg.resume and (run_dir / CHECKPOINT).is_file():
-        saved = ckpt.load(run_dir / CHECKPOINT)
+    if saved is not None:
         agent.load_state_dict(saved["agent"])
         state = saved["state"]
         rows = pd.read_csv(run_dir / METRICS).to_dict("records")[: state["update"]] if (run_dir / METRICS).is_file() else []
         torch.set_rng_state(saved["torch_rng"])
+        outcomes.extend(saved.get("outcomes", []))
         print(f"resumed at phase {state['phase']} update {state['update']} ({state['phase_frames']} frames into it)")
     elif init_from is not None:
         source = ckpt.resolve(init_from)
         agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
         print(f"initialised from {source}")
-    lessons = list(cfg.stage.lessons)
     if lessons:
         set_lesson(env, lessons[state["lesson"]])
-    outcomes: deque = deque(maxlen=max([lesson.min_episodes for lesson in lessons] + [100]))
     # wall time counts on from the last logged update after a resume
     t_start = time.perf_counter() - (float(rows[-1]["wall_time"]) if rows else 0.0)
     for phase_index in range(state["phase"], len(phases)):
         phase = phases[phase_index]
-        total = cfg.preset.phase_frames or phase.frames
-        fpb = min(c.frames_per_batch, total)
-        fpb -= fpb % c.num_envs
+        total = phase_total(cfg, phase)
         remaining = total - state["phase_frames"]
-        if remaining <= 0:
-            continue
-        collector = Collector(env, agent.actor, frames_per_batch=fpb, total_frames=remaining,
-                              auto_register_policy_transforms=False)
-        bar = tqdm(total=total, initial=state["phase_frames"], desc=f"{cfg.task.name}/{cfg.stage.name} {phase.name}",
-                   unit="frame", disable=not cfg.logger.progress)
-        t_collect = time.perf_counter()
-        for batch in collector:
-            collect_s = time.perf_counter() - t_collect
-            t_update = time.perf_counter()
-            progress = state["phase_frames"] / total
-            lr = linear(phase.lr, algo.ppo.lr_final, progress)
-            clip = linear(algo.ppo.clip, algo.ppo.clip_final, progress)
-            losses.ppo.clip_epsilon.fill_(clip)
-            losses.ppo.entropy_coeff.fill_(linear(algo.ppo.entropy, algo.ppo.entropy_final, progress))
-            set_lr(agent.optim, lr)
-            bc_weight = linear(algo.bc.strength, 0.0, progress) if phase.bc else 0.0
-
-            agent.norm.update(batch["observation"])
-            env_reward = batch["next", "reward"].clone()
-            gail_r = gail_reward(agent.discriminator, agent.norm, batch["observation"], algo.gail.strength) if phase.gail else torch.zeros_like(env_reward)
-            batch["next", "reward"] = env_reward + gail_r
-            with torch.no_grad():
-                losses.gae(batch)
-            adv = batch["advantage"]
-            batch["advantage"] = (adv - adv.mean()) / (adv.std() + 1e-8)  # over the whole buffer
-            flat = batch.reshape(-1)
-            stats = {k: [] for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy", "gail_loss", "gp_loss")}
-            for _ in range(algo.ppo.epochs):
-                for idx in torch.randperm(flat.batch_size[0]).split(algo.ppo.minibatch):
-                    mb = flat[idx]
-                    out = losses.ppo(mb)
-                    loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"]
-                    agent.optim.zero_grad()
-                    loss.backward()
-                    if c.max_grad_norm > 0:
-                        torch.nn.utils.clip_grad_norm_([*agent.policy_params(), *agent.value_params()], c.max_grad_norm)
-                    agent.optim.step()
-                    for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy"):
-                        stats[k].append(out[k].item())
-                    if phase.gail:
-                        stats_g = discriminator_step(agent, losses, mb, demos)
-                        stats["gail_loss"].append(stats_g[0])
-                        stats["gp_loss"].append(stats_g[1])
-            bc_loss = bc_step(agent, losses, demos, n_demo, algo, lr * bc_weight) if bc_weight > 0 else float("nan")
-            update_s = time.perf_counter() - t_update
-
-            done = batch["next", "done"].squeeze(-1)
-            ended_success = batch["next", "success"].squeeze(-1)[done]
-            ended_reward = batch["next", "episode_reward"].squeeze(-1)[done]
-            outcomes.extend(ended_success.tolist())
-            frames = flat.batch_size[0]
-            state["phase_frames"] += frames
-            state["update"] += 1
-            rows.append(dict(
-                update=state["update"], phase=phase.name, phase_index=phase_index,
-                frames=state["phase_frames"], wall_time=time.perf_counter() - t_start,
-                episodes=int(done.sum()), episode_reward=float(ended_reward.mean()) if done.any() else float("nan"),
-                success_rate=float(ended_success.float().mean()) if done.any() else float("nan"),
-                success_recent=float(np.mean(outcomes)) if outcomes else float("nan"),
-                **{k: float(np.mean(v)) if v else float("nan") for k, v in stats.items()},
-                bc_loss=bc_loss, bc_weight=bc_weight, gail_reward=float(gail_r.mean()),
-                env_reward=float(env_reward.mean()), lr=lr, clip=clip, lesson=state["lesson"],
-                collect_fps=frames / max(collect_s, 1e-9), update_fps=frames / max(update_s, 1e-9),
-            ))
-            if lessons and state["lesson"] + 1 < len(lessons):
-                current = lessons[state["lesson"]]
-                if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
-                    state["lesson"] += 1
-                    set_lesson(env, lessons[state["lesson"]])
-                    outcomes.clear()
-            bar.update(frames)
-            bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
-            if state["update"] % cfg.logger.checkpoint_every == 0:
-                write_metrics(rows, run_dir)
-                save(CHECKPOINT, resumable=True)
-            if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
-                save(f"{SNAPSHOT}{state['update']:05d}.pt")
-            if stop_after is not None and state["update"] >= stop_after:
-                collector.shutdown()
-                env.close()
-                return {"final": None, "updates": state["update"], "rows": rows}
+        if remaining > 0:  # 0: killed after the phase's last update, before it was closed
+            fpb = min(c.frames_per_batch, total)
+            fpb -= fpb % c.num_envs
+            collector = Collector(env, agent.actor, frames_per_batch=fpb, total_frames=remaining,
+                                  auto_register_policy_transforms=False)
+            bar = tqdm(total=total, initial=state["phase_frames"], desc=f"{cfg.task.name}/{cfg.stage.name} {phase.name}",
+                       unit="frame", disable=not cfg.logger.progress)
             t_collect = time.perf_counter()
-        bar.close()
-        collector.shutdown()
+            for batch in collector:
+                collect_s = time.perf_counter() - t_collect
+                t_update = time.perf_counter()
+                row = update(agent, losses, demos, n_demo, cfg, phase, batch, state["phase_frames"] / total)
+                update_s = time.perf_counter() - t_update
+
+                done = batch["next", "done"].squeeze(-1)
+                outcomes.extend(batch["next", "success"].squeeze(-1)[done].tolist())
+                frames = batch.numel()
+                state["phase_frames"] += frames
+                state["update"] += 1
+                rows.append(dict(
+                    update=state["update"], phase=phase.name, phase_index=phase_index,
+                    frames=state["phase_frames"], wall_time=time.perf_counter() - t_start,
+                    success_recent=float(np.mean(outcomes)) if outcomes else float("nan"),
+                    **row, lesson=state["lesson"],
+                    collect_fps=frames / max(collect_s, 1e-9), update_fps=frames / max(update_s, 1e-9),
+                ))
+                if lessons and state["lesson"] + 1 < len(lessons):
+                    current = lessons[state["lesson"]]
+                    if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
+                        state["lesson"] += 1
+                        set_lesson(env, lessons[state["lesson"]])
+                        outcomes.clear()
+                bar.update(frames)
+                bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
+                if state["update"] % cfg.logger.checkpoint_every == 0:
+                    write_metrics(rows, run_dir)
+                    save(CHECKPOINT, resumable=True)
+                if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
+                    save(f"{SNAPSHOT}{state['update']:05d}.pt")
+                if stop_after is not None and state["update"] >= stop_after:
+                    collector.shutdown()
+                    env.close()
+                    return {"final": None, "updates": state["update"], "rows": rows, "registered": False}
+                t_collect = time.perf_counter()
+            bar.close()
+            collector.shutdown()
         save(f"phase{phase_index}_{phase.name}.pt")
         state.update(phase=phase_index + 1, phase_frames=0)
-    write_metrics(rows, run_dir)
-    final = save(FINAL)
-    save(CHECKPOINT, resumable=True)
-    ckpt.register_latest(cfg.task.name, cfg.stage.name, final)
+        write_metrics(rows, run_dir)
+        save(CHECKPOINT, resumable=True)  # a resume starts the next phase, never re-enters this one
     env.close()
-    return {"final": str(final), "updates": state["update"], "rows": rows}
+    final = save(FINAL)
+    problem = run_folder.degenerate(rows, agent.state_dict())
+    if problem is None:
+        ckpt.register_latest(cfg.task.name, cfg.stage.name, final)
+    else:
+        print(f"not registered as latest:{cfg.task.name}/{cfg.stage.name}: {problem}")
+    return {"final": str(final), "updates": state["update"], "rows": rows, "registered": problem is None,
+            "problem": problem}
+
+
+def phase_total(cfg, phase) -> int:
+    return cfg.preset.phase_frames or phase.frames
+
+
+def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress: float) -> dict:
+    """One PPO update on a collected batch (GAIL reward, GAE, epochs with a discriminator step
+    per minibatch), then a BC step; returns the update's metrics row."""
+    algo, c = cfg.algo, cfg.collector
+    lr = linear(phase.lr, algo.ppo.lr_final, progress)
+    clip = linear(algo.ppo.clip, algo.ppo.clip_final, progress)
+    losses.ppo.clip_epsilon.fill_(clip)
+    losses.ppo.entropy_coeff.fill_(linear(algo.ppo.entropy, algo.ppo.entropy_final, progress))
+    set_lr(agent.optim, lr)
+    bc_weight = linear(algo.bc.strength, 0.0, progress) if phase.bc else 0.0
+
+    agent.norm.update(batch["observation"])
+    env_reward = batch["next", "reward"].clone()
+    gail_r = gail_reward(agent.discriminator, agent.norm, batch["observation"], algo.gail.strength) if phase.gail else torch.zeros_like(env_reward)
+    batch["next", "reward"] = env_reward + gail_r
+    with torch.no_grad():
+        losses.gae(batch)
+    adv = batch["advantage"]
+    batch["advantage"] = (adv - adv.mean()) / (adv.std() + 1e-8)  # over the whole buffer
+    flat = batch.reshape(-1)
+    stats = {k: [] for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy", "gail_loss", "gp_loss")}
+    for _ in range(algo.ppo.epochs):
+        for idx in torch.randperm(flat.batch_size[0]).split(algo.ppo.minibatch):
+            mb = flat[idx]
+            out = losses.ppo(mb)
+            loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"]
+            agent.optim.zero_grad()
+            loss.backward()
+            if c.max_grad_norm > 0:
+                torch.nn.utils.clip_grad_norm_([*agent.policy_params(), *agent.value_params()], c.max_grad_norm)
+            agent.optim.step()
+            for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy"):
+                stats[k].append(out[k].item())
+            if phase.gail:
+                stats_g = discriminator_step(agent, losses, mb, demos)
+                stats["gail_loss"].append(stats_g[0])
+                stats["gp_loss"].append(stats_g[1])
+    bc_loss = bc_step(agent, losses, demos, n_demo, algo, lr * bc_weight) if bc_weight > 0 else float("nan")
+    done = batch["next", "done"].squeeze(-1)
+    ended_success = batch["next", "success"].squeeze(-1)[done]
+    ended_reward = batch["next", "episode_reward"].squeeze(-1)[done]
+    return dict(
+        episodes=int(done.sum()), episode_reward=float(ended_reward.mean()) if done.any() else float("nan"),
+        success_rate=float(ended_success.float().mean()) if done.any() else float("nan"),
+        **{k: float(np.mean(v)) if v else float("nan") for k, v in stats.items()},
+        bc_loss=bc_loss, bc_weight=bc_weight, gail_reward=float(gail_r.mean()),
+        env_reward=float(env_reward.mean()), lr=lr, clip=clip,
+    )
 
 
 def discriminator_step(agent: Agent, losses, mb, demos) -> tuple[float, float]:
@@ -233,6 +264,6 @@ def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float) -> float:
 def write_metrics(rows: list[dict], run_dir: Path) -> None:
     run_dir.mkdir(parents=True, exist_ok=True)
     path = run_dir / METRICS
-    tmp = path.with_name(f".{path.name}.tmp")
+    tmp = storage.tmp_sibling(path)
     pd.DataFrame(rows).to_csv(tmp, index=False)
     tmp.replace(path)

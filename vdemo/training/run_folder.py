@@ -1,0 +1,111 @@
+"""A training run's folder: who may write into it, what a resume may change, and when a
+finished run may become ``latest``.
+
+A folder holds one run. A new run refuses a folder that already holds one unless
+``overwrite=true`` (which deletes that run's files first); ``resume=true`` continues the run
+only under the config it was started with; a lock is held while the run writes, so a
+second training into the same folder is refused at once instead of mixing two runs' files.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from contextlib import ExitStack, contextmanager
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+from vdemo import storage
+from vdemo.config import ConfigError
+from vdemo.training import checkpoint as ckpt
+
+CHECKPOINT, FINAL, METRICS = "checkpoint.pt", "final.pt", "metrics.csv"
+SNAPSHOT = "snapshot_"  # + the update number: weights kept along a phase, to select from
+RUN_FILES = (CHECKPOINT, FINAL, METRICS, "phase*.pt", f"{SNAPSHOT}*.pt", "grasp_states", "selection.csv",
+             "evaluation.json")
+# keys a resume may change: they decide what is shown and kept, not what is learned
+RESUME_MAY_CHANGE = ("resume", "overwrite", "logger.")
+LOSSES = ("loss_objective", "loss_critic", "loss_entropy")
+
+
+def holds_run(run_dir: Path) -> bool:
+    return any((run_dir / name).exists() for name in (CHECKPOINT, FINAL, METRICS))
+
+
+@contextmanager
+def claim(cfg, run_dir: Path):
+    """Lock ``run_dir`` for this run and check it may be written; yields the checkpoint to
+    resume from (``None`` for a fresh run)."""
+    run_dir = Path(run_dir)
+    with ExitStack() as stack:
+        try:
+            stack.enter_context(storage.folder_lock(run_dir, "training"))
+        except storage.StorageError as err:
+            raise ConfigError(str(err)) from None
+        saved = None
+        if cfg.resume:
+            if not (run_dir / CHECKPOINT).is_file():
+                raise ConfigError(f"resume=true: {run_dir} has no {CHECKPOINT}, so there is nothing to resume; "
+                                  "start the run without resume=true")
+            saved = ckpt.load(run_dir / CHECKPOINT)
+            check_same_run(saved["config"], cfg, run_dir)
+        elif holds_run(run_dir):
+            if not cfg.get("overwrite", False):
+                raise ConfigError(f"{run_dir} already holds a training run; pass resume=true to continue it, "
+                                  "overwrite=true to replace it, or choose another hydra.run.dir")
+            remove_run(run_dir)
+        yield saved
+
+
+def remove_run(run_dir: Path) -> None:
+    for pattern in RUN_FILES:
+        for path in run_dir.glob(pattern):
+            shutil.rmtree(path) if path.is_dir() else path.unlink()
+
+
+def flat(tree, prefix: str = "") -> dict:
+    if isinstance(tree, dict):
+        out = {}
+        for k, v in tree.items():
+            out.update(flat(v, f"{prefix}{k}."))
+        return out if tree else {prefix[:-1]: {}}
+    return {prefix[:-1]: tree}
+
+
+def config_differences(saved: dict, cfg) -> list[str]:
+    """Dotted keys whose values differ between a run's stored config and ``cfg``."""
+    old, new = flat(saved), flat(OmegaConf.to_container(cfg, resolve=True))
+    keys = sorted(k for k in set(old) | set(new)
+                  if old.get(k) != new.get(k) and not k.startswith(RESUME_MAY_CHANGE))
+    return keys
+
+
+def check_same_run(saved: dict, cfg, run_dir: Path) -> None:
+    diff = config_differences(saved, cfg)
+    if diff:
+        shown = ", ".join(f"{k} ({flat(saved).get(k)!r} -> {flat(OmegaConf.to_container(cfg, resolve=True)).get(k)!r})"
+                          for k in diff[:8])
+        more = f" and {len(diff) - 8} more" if len(diff) > 8 else ""
+        raise ConfigError(f"resume=true: the config differs from the run's in {run_dir}: {shown}{more}; "
+                          "resume with the run's own config, or start a new run in another folder")
+
+
+def degenerate(rows: list[dict], agent_state: dict) -> str | None:
+    """Why a finished run must not become ``latest`` (no updates, non-finite losses or
+    weights), or ``None``."""
+    import torch
+
+    if not rows:
+        return "it made 0 updates"
+    for row in rows:
+        bad = [k for k in LOSSES if not math.isfinite(float(row[k]))]
+        if row.get("bc_weight", 0) > 0 and not math.isfinite(float(row["bc_loss"])):
+            bad.append("bc_loss")
+        if bad:
+            return f"update {row['update']} has non-finite {', '.join(bad)}"
+    for name in ("policy", "critic", "discriminator", "norm"):
+        for key, value in agent_state[name].items():
+            if torch.is_tensor(value) and value.is_floating_point() and not torch.isfinite(value).all():
+                return f"its {name} weights {key} are not finite"
+    return None
