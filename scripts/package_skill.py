@@ -9,6 +9,7 @@ select_checkpoint.py); the last run's metrics then end at that snapshot's update
 ``out``: a skill folder other than skills/<skill> (a copy to try before packaging).
 ``grasp_type``: these weights act for that grasp type only (grasp_and_lift; written to
 ``<skill folder>/<grasp_type>/``); the skill's own weights stay for the other type.
+The skill folder is replaced only once every file of the new one is written.
 """
 
 import subprocess
@@ -27,11 +28,13 @@ def main(argv: list[str]) -> None:
         raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose skill, runs, checkpoint, out, grasp_type")
     runs = [repo_path(r) for r in opts.runs]
     skill_dir = repo_path(opts.get("out") or f"skills/{opts.skill}")
+
+    def plot(folder):  # inside the new folder, before it replaces the old one
+        curves = [folder / f"metrics_{i}_{run.name}.csv" for i, run in enumerate(runs)]
+        subprocess.run([sys.executable, str(repo_path("scripts/plot_training.py")), *map(str, curves),
+                        f"out={folder / 'training_curves.png'}"], check=True)
     out = package_run(runs, skill_dir, weights=repo_path(opts.checkpoint) if opts.get("checkpoint") else None,
-                      grasp_type=opts.get("grasp_type"))
-    curves = [out / f"metrics_{i}_{run.name}.csv" for i, run in enumerate(runs)]
-    subprocess.run([sys.executable, str(repo_path("scripts/plot_training.py")), *map(str, curves),
-                    f"out={out / 'training_curves.png'}"], check=True)
+                      grasp_type=opts.get("grasp_type"), finish=plot)
     print(f"packaged {out}")
 
 

@@ -11,7 +11,7 @@ Layout (robomimic/LeRobot style, TorchRL-native):
 
 An episode is written to a temporary folder and renamed into place, so a run killed midway
 leaves every earlier episode readable. ``DemoDataset`` checks the layout against the env's
-and every checksum, and ``demo_buffer`` serves the transitions to GAIL and BC through one
+and every checksum, reads without pickle and refuses fields it does not know, and ``demo_buffer`` serves the transitions to GAIL and BC through one
 TorchRL replay buffer.
 """
 
@@ -28,6 +28,7 @@ from tensordict import TensorDict
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
 
+from vdemo import storage
 from vdemo.envs.observations import Layout
 
 FORMAT_VERSION = 1
@@ -122,9 +123,9 @@ class DemoDataset:
         folder = self.episodes[i]
         try:
             meta = json.loads((folder / EPISODE).read_text())
-            td = TensorDict.load_memmap(folder)
-        except Exception as err:  # any read failure means a corrupt episode
-            raise DatasetError(f"episode {folder} cannot be read: {err}") from err
+            td = storage.load_tensor_folder(folder, {_key(k) for k in STEP_KEYS}, f"episode {folder}")
+        except (OSError, json.JSONDecodeError, storage.StorageError) as err:  # pickle-free: unknown fields refused
+            raise DatasetError(f"episode {folder} cannot be read: {err}") from None
         for k in STEP_KEYS:
             if k not in td.keys(include_nested=True):
                 raise DatasetError(f"episode {folder}: field {_key(k)!r} is missing")

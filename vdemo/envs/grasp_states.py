@@ -3,7 +3,7 @@
 One record per successful grasp: object size and mass, the object's pose in the gripper
 base frame, the gripper's world orientation and the finger opening. Stored as a
 memory-mapped TensorDict folder, written to a temporary folder and renamed into place so a
-killed writer never leaves a half dataset. Any grasp source (scripted operator, learned
+killed writer never leaves a half dataset, and read back without pickle (unknown fields refused). Any grasp source (scripted operator, learned
 policy) writes through ``save_grasp_states``; ``load_grasp_states`` checks every field.
 """
 
@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
-import uuid
 from pathlib import Path
 
 import numpy as np
 import torch
 from tensordict import TensorDict
 
+from vdemo import storage
 from vdemo.envs import geometry as geo
 
 FORMAT_VERSION = 1
@@ -64,15 +63,13 @@ def save_grasp_states(path: str | Path, records: list[dict], source: str) -> Pat
         {k: torch.as_tensor(np.array([r[k] for r in records]), dtype=torch.float64) for k in FIELDS},
         batch_size=[len(records)],
     )
-    tmp = path.parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
+    tmp = storage.tmp_sibling(path)
     tmp.parent.mkdir(parents=True, exist_ok=True)
     td.memmap(tmp)
     info = {"format_version": FORMAT_VERSION, "source": source, "count": len(records),
             "sha256": {k: _digest(td[k]) for k in FIELDS}}
     (tmp / INFO).write_text(json.dumps(info, indent=1))
-    if path.exists():
-        shutil.rmtree(path)
-    tmp.rename(path)
+    storage.replace_dir(tmp, path)
     return path
 
 
@@ -85,9 +82,9 @@ def load_grasp_states(path: str | Path) -> TensorDict:
         )
     try:
         info = json.loads((path / INFO).read_text())
-        td = TensorDict.load_memmap(path)
-    except Exception as err:  # any read failure means a corrupt folder
-        raise GraspStatesError(f"grasp-states dataset {path} cannot be read: {err}") from err
+        td = storage.load_tensor_folder(path, set(FIELDS), f"grasp-states dataset {path}")
+    except (OSError, json.JSONDecodeError, storage.StorageError) as err:  # pickle-free: unknown fields refused
+        raise GraspStatesError(f"grasp-states dataset {path} cannot be read: {err}") from None
     if info.get("format_version") != FORMAT_VERSION:
         raise GraspStatesError(f"{path}: format_version {info.get('format_version')!r}, expected {FORMAT_VERSION}")
     n = td.batch_size[0] if td.batch_dims else 0

@@ -16,6 +16,9 @@ class PrimitiveRuntime(Protocol):
     def open_gripper(self) -> bool: ...
 
 
+PRIMITIVES = ("move", "release")  # the callables a skill spec may name (``vdemo.planning.primitives:<name>``)
+
+
 def move(runtime: PrimitiveRuntime, loc1: str, loc2: str) -> bool:
     """move(loc1, loc2): the end effector goes from loc1 (where it is) to loc2."""
     return runtime.move_to(loc2)

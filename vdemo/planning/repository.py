@@ -5,21 +5,30 @@ and its implementation: a predefined primitive (``callable: module:function``) o
 policy (observation layout, artifacts: weights, normaliser, training config, metrics). Adding
 a folder adds its operator to the planner with no code change. Loading validates every spec
 and raises ``DomainError`` naming the file, the field and the problem.
+
+A skill folder may come from somebody else, so loading runs nothing from it: a callable must
+be one of the project's primitives (or on an allow-list the caller passes) and is imported
+only when it is called; every artifact path must stay inside its skill folder; folders whose
+names start with a dot (a packaging run's temporary copy) are skipped.
 """
 
 from __future__ import annotations
 
 import importlib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 
 from vdemo.envs.observations import LAYOUTS
+from vdemo.planning import primitives
 from vdemo.planning.domain import DomainError, Operator, parse_domain, parse_operator
 
 SPEC = "skill.yaml"
 LEARNED_ARTIFACTS = ("policy", "normalizer", "config", "metrics")
+PROJECT_CALLABLES = frozenset(f"{primitives.__name__}:{name}" for name in primitives.PRIMITIVES)
+_CALLABLE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
 
 
 @dataclass(frozen=True)
@@ -34,8 +43,25 @@ class Skill:
     artifacts: dict[str, Path] = field(default_factory=dict)
 
     def resolve_callable(self):
+        """The primitive's function, imported now (never when the repository loads)."""
         module, _, attr = self.callable.partition(":")
-        return getattr(importlib.import_module(module), attr)
+        try:
+            fn = getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError) as err:
+            raise DomainError(str(self.folder / SPEC), "implementation.callable", f"{self.callable!r} cannot be imported: {err}") from None
+        if not callable(fn):
+            raise DomainError(str(self.folder / SPEC), "implementation.callable", f"{self.callable!r} is not callable")
+        return fn
+
+
+def artifact_path(folder: Path, relative, src: str, field: str) -> Path:
+    """``folder / relative``, refused unless it stays inside ``folder`` (links resolved)."""
+    if not isinstance(relative, str) or not relative or Path(relative).is_absolute():
+        raise DomainError(src, field, f"{relative!r} must be a path relative to the skill folder")
+    path = folder / relative
+    if not path.resolve().is_relative_to(folder.resolve()):
+        raise DomainError(src, field, f"{relative!r} leaves the skill folder {folder}")
+    return path
 
 
 def read_yaml(path: Path) -> dict:
@@ -50,7 +76,7 @@ def read_yaml(path: Path) -> dict:
     return data
 
 
-def load_skill(folder: Path, types) -> Skill:
+def load_skill(folder: Path, types, allowed_callables=frozenset()) -> Skill:
     path = folder / SPEC
     src = str(path)
     data = read_yaml(path)
@@ -67,15 +93,11 @@ def load_skill(folder: Path, types) -> Skill:
     kind = impl.get("kind")
     if kind == "primitive":
         target = impl.get("callable")
-        if not isinstance(target, str) or ":" not in target:
+        if not isinstance(target, str) or not _CALLABLE.match(target):
             raise DomainError(src, "implementation.callable", "expected 'module:function'")
-        module, _, attr = target.partition(":")
-        try:
-            fn = getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError) as err:
-            raise DomainError(src, "implementation.callable", f"{target!r} cannot be imported: {err}") from None
-        if not callable(fn):
-            raise DomainError(src, "implementation.callable", f"{target!r} is not callable")
+        if target not in PROJECT_CALLABLES | set(allowed_callables):
+            raise DomainError(src, "implementation.callable",
+                              f"{target!r} is not a project primitive; allowed: {sorted(PROJECT_CALLABLES | set(allowed_callables))}")
         return Skill(folder.name, folder, operator, kind, callable=target)
     if kind == "learned":
         layout = impl.get("observation_layout")
@@ -90,7 +112,7 @@ def load_skill(folder: Path, types) -> Skill:
             for name in LEARNED_ARTIFACTS:
                 if name not in given:
                     raise DomainError(src, f"implementation.artifacts.{name}", "missing for a trained skill")
-                p = folder / given[name]
+                p = artifact_path(folder, given[name], src, f"implementation.artifacts.{name}")
                 if not p.is_file():
                     raise DomainError(src, f"implementation.artifacts.{name}", f"missing artifact {p}")
                 artifacts[name] = p
@@ -100,13 +122,15 @@ def load_skill(folder: Path, types) -> Skill:
 
 
 class SkillRepository:
-    def __init__(self, root: str | Path, types: dict):
+    def __init__(self, root: str | Path, types: dict, allowed_callables=()):
+        """``allowed_callables``: ``module:function`` names a spec may use beyond the project's
+        primitives (e.g. a user's own primitive module)."""
         self.root = Path(root)
         if not self.root.is_dir():
             raise DomainError(str(self.root), "<folder>", "skill repository folder not found")
         self.skills: dict[str, Skill] = {}
-        for folder in sorted(p for p in self.root.iterdir() if (p / SPEC).is_file()):
-            skill = load_skill(folder, types)
+        for folder in sorted(p for p in self.root.iterdir() if (p / SPEC).is_file() and not p.name.startswith(".")):
+            skill = load_skill(folder, types, frozenset(allowed_callables))
             if skill.operator.name in self.skills:
                 other = self.skills[skill.operator.name].folder
                 raise DomainError(str(folder / SPEC), "operator.name", f"{skill.operator.name!r} is also defined in {other}")

@@ -1,18 +1,25 @@
-"""Turn a finished run into a skill folder (weights, normaliser, config, curves, spec)."""
+"""Turn a finished run into a skill folder (weights, normaliser, config, curves, spec).
+
+Packaging writes into a hidden copy of the skill folder and swaps it into place when every
+file is written, so a killed packaging leaves the old skill served, never half a new one.
+Loading reads weights with ``weights_only=True`` and keeps every artifact inside its folder.
+"""
 
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import torch
 import yaml
 from omegaconf import OmegaConf
 
+from vdemo import storage
 from vdemo.config import GRASP_TYPES, config_from_dict
 from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
 from vdemo.objectives.routing import GraspTypeRouter
-from vdemo.planning.repository import SPEC
+from vdemo.planning.repository import SPEC, artifact_path
 from vdemo.training import checkpoint as ckpt
 
 ARTIFACTS = {"policy": "policy.pt", "normalizer": "normalizer.pt", "config": "config.yaml", "metrics": "metrics.json"}
@@ -32,12 +39,31 @@ def stage_summary(run_dirs: list[Path], frames: list) -> dict:
     return {"phases": stages, "total_frames": sum(st["frames"] for st in stages), "total_wall_time_s": total_wall}
 
 
-def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = None, grasp_type: str | None = None) -> Path:
+def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = None, grasp_type: str | None = None,
+                finish=None) -> Path:
     """``run_dirs``: the stages of this skill in training order. The weights are the last
     run's final.pt, or ``weights`` (e.g. a snapshot chosen by select_checkpoint.py); then the
     last run's metrics end at that snapshot's update. ``grasp_type``: these weights act for
     that grasp type only (sub-folder ``<grasp_type>/``, spec ``by_grasp_type``); the skill's
-    own weights stay for the other type."""
+    own weights stay for the other type. ``finish(folder)`` adds files (e.g. the curves)
+    before the new folder replaces the old one. Returns the folder the weights went to."""
+    skill_dir = Path(skill_dir)
+    if not (skill_dir / SPEC).is_file():
+        raise FileNotFoundError(f"{skill_dir} has no {SPEC}: write the skill's spec before packaging weights into it")
+    tmp = storage.tmp_sibling(skill_dir)
+    shutil.copytree(skill_dir, tmp, ignore=shutil.ignore_patterns(".*"))
+    try:
+        out = _package_into(run_dirs, tmp, weights, grasp_type)
+        if finish is not None:
+            finish(out)
+        storage.replace_dir(tmp, skill_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return skill_dir / out.relative_to(tmp)
+
+
+def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, grasp_type: str | None) -> Path:
     import pandas as pd
 
     spec_path = Path(skill_dir) / SPEC
@@ -73,12 +99,19 @@ def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = No
     return out
 
 
-def _load_net(folder: Path, artifacts: dict):
-    saved = torch.load(folder / artifacts["policy"], map_location="cpu")
-    norm = RunningNorm(saved["obs_size"])
-    net = PolicyNet(norm, saved["obs_size"], saved["hidden"])
-    net.load_state_dict(saved["policy"])  # the norm is a submodule: its statistics come next
-    norm.load_state_dict(torch.load(folder / artifacts["normalizer"], map_location="cpu"))
+def _load_net(skill_dir: Path, folder: Path, artifacts: dict):
+    src = str(skill_dir / SPEC)
+    files = {k: artifact_path(folder, artifacts.get(k), src, f"implementation.artifacts.{k}") for k in ("policy", "normalizer")}
+    saved = storage.load_torch(files["policy"], f"skill {skill_dir.name}: policy")
+    norm_state = storage.load_torch(files["normalizer"], f"skill {skill_dir.name}: normalizer")
+    try:
+        norm = RunningNorm(saved["obs_size"])
+        net = PolicyNet(norm, saved["obs_size"], saved["hidden"])
+        net.load_state_dict(saved["policy"])  # the norm is a submodule: its statistics come next
+        norm.load_state_dict(norm_state)
+    except (KeyError, TypeError, RuntimeError) as err:
+        raise storage.StorageError(f"skill {skill_dir.name}: {files['policy']} or {files['normalizer']} does not hold "
+                                   f"the weights this skill's spec describes ({type(err).__name__}: {err})") from None
     return net
 
 
@@ -91,19 +124,22 @@ def load_skill_policy(skill_dir: Path):
     impl = spec["implementation"]
     if not impl.get("trained"):
         raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
-    artifacts = impl["artifacts"]
-    cfg = config_from_dict(yaml.safe_load((skill_dir / artifacts["config"]).read_text()))
+    artifacts = impl.get("artifacts") or {}
+    src = str(skill_dir / SPEC)
+    cfg = config_from_dict(yaml.safe_load(artifact_path(skill_dir, artifacts.get("config"), src,
+                                                        "implementation.artifacts.config").read_text()))
     routes = impl.get("by_grasp_type") or {}
     if not routes:
-        actor = actor_for(_load_net(skill_dir, artifacts))
+        actor = actor_for(_load_net(skill_dir, skill_dir, artifacts))
     else:
         if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
             raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
-        for t, sub in routes.items():
-            if not (skill_dir / sub / artifacts["policy"]).is_file():
-                raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {skill_dir / sub}, which has no {artifacts['policy']}")
-        own = _load_net(skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
-        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir / routes[t], artifacts) if t in routes else own
+        folders = {t: artifact_path(skill_dir, sub, src, f"implementation.by_grasp_type.{t}") for t, sub in routes.items()}
+        for t, sub in folders.items():
+            if not (sub / artifacts["policy"]).is_file():
+                raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {sub}, which has no {artifacts['policy']}")
+        own = _load_net(skill_dir, skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
+        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts) if t in routes else own
                                            for t in GRASP_TYPES}))
     actor.eval()
     return actor, cfg
