@@ -1,40 +1,57 @@
 """Evaluate a trained skill as the paper does: ``episodes`` per seed, mean and 95% CI over seeds.
 
-    python scripts/evaluate.py skill=grasp_and_lift episodes=200 seeds=5
+    python scripts/evaluate.py skill=grasp_and_lift episodes=200 seeds=5 save=true
     python scripts/evaluate.py checkpoint=runs/x/final.pt episodes=50 seeds=2
     python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
 
-Prints success per grasp type and writes evaluation.json beside the skill (or checkpoint), or
-to ``out=`` (e.g. a figure on other seeds or starts, without replacing the skill's own).
+Prints success per grasp type and writes evaluation.json into a new folder under
+``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
+replacing the figure stored there.
 """
 
 import json
 import sys
+import time
 from pathlib import Path
 
-from omegaconf import OmegaConf
 
-from vdemo.config import repo_path
+from vdemo.config import ConfigError, repo_path
 from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
+from vdemo.cli import int_option, parse_options, run_cli
 from vdemo.training.package import load_skill_policy
 from vdemo.training.policy import load_policy
 
-OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out")
+OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
+           "save")
+
+
+def output_path(opts, source: Path) -> Path:
+    """Where the report goes, checked before any episode runs."""
+    if "out" in opts and opts.get("save", False):
+        raise ConfigError("out= and save=true both name where to write; give one")
+    if "out" in opts:
+        out = repo_path(opts.out)
+        if not out.parent.is_dir():
+            raise ConfigError(f"out={opts.out}: folder {out.parent} does not exist")
+        return out
+    if opts.get("save", False):
+        return source / "evaluation.json"
+    return repo_path(time.strftime("outputs/evaluate/%Y-%m-%d/%H-%M-%S")) / "evaluation.json"
 
 
 def main(argv: list[str]) -> None:
-    opts = OmegaConf.from_dotlist(argv)
-    unknown = set(opts) - set(OPTIONS)
-    if unknown:
-        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose {', '.join(OPTIONS)}")
+    opts = parse_options(argv, OPTIONS)
+    episodes, seeds = int_option(opts, "episodes", 200, lo=1), int_option(opts, "seeds", 5, lo=1)
+    first_seed = int_option(opts, "first_seed", 0, lo=0)
     if "checkpoint" in opts:
+        source = repo_path(opts.checkpoint).parent
+        out = output_path(opts, source)
         policy, cfg = load_policy(repo_path(opts.checkpoint))
-        out = repo_path(opts.checkpoint).parent / "evaluation.json"
     else:
-        skill_dir = repo_path(opts.get("skills", "skills")) / opts.get("skill", "grasp_and_lift")
-        policy, cfg = load_skill_policy(skill_dir)
-        out = skill_dir / "evaluation.json"
+        source = repo_path(opts.get("skills", "skills")) / opts.get("skill", "grasp_and_lift")
+        out = output_path(opts, source)
+        policy, cfg = load_skill_policy(source)
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
@@ -42,14 +59,14 @@ def main(argv: list[str]) -> None:
 
         path = repo_path(opts.get("grasp_states", "skills/place/grasp_states"))
         states = load_grasp_states(path if path.is_dir() else repo_path(cfg.task.grasp_states))
-    report = evaluate(policy, cfg, int(opts.get("episodes", 200)), int(opts.get("seeds", 5)), grasp_states=states,
-                      first_seed=int(opts.get("first_seed", 0)))
+    report = evaluate(policy, cfg, episodes, seeds, grasp_states=states, first_seed=first_seed)
     for kind, r in report.items():
-        print(f"{kind}: {100 * r['mean']:.1f}% +- {100 * r['ci95']:.1f} (95% CI over {r['seeds']} seeds x {r['episodes']} episodes)")
-    out = repo_path(opts.out) if "out" in opts else out
-    Path(out).write_text(json.dumps(report, indent=1))
+        ci = f"+- {100 * r['ci95']:.1f} (95% CI" if r["ci95"] is not None else "(no CI with one seed;"
+        print(f"{kind}: {100 * r['mean']:.1f}% {ci} over {r['seeds']} seeds x {r['episodes']} episodes)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(report, indent=1, allow_nan=False))
     print(f"wrote {out}")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    run_cli(main, sys.argv[1:])

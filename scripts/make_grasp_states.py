@@ -7,8 +7,7 @@ trained grasp policy's successful grasps (a checkpoint, latest:<task>/<stage>, o
 
 import sys
 
-from omegaconf import OmegaConf
-
+from vdemo.cli import int_option, parse_options, run_cli
 from vdemo.collectors.end_states import collect_grasp_end_states
 from vdemo.config import load_config
 from vdemo.envs.grasp_states import save_grasp_states
@@ -17,10 +16,10 @@ OPTIONS = ("n", "out", "policy")
 
 
 def main(argv: list[str]) -> None:
-    opts = OmegaConf.from_dotlist([a for a in argv if a.split("=")[0] in OPTIONS])
-    rest = [a for a in argv if a.split("=")[0] not in OPTIONS]
+    opts = parse_options([a for a in argv if a.split("=")[0] in OPTIONS], OPTIONS)
+    rest = [a for a in argv if a.split("=")[0] not in OPTIONS]  # training-config overrides
+    n = int_option(opts, "n", 200, lo=1)
     cfg = load_config(["task=grasp", "stage=random_height", *rest])
-    n = int(opts.get("n", 200))
     out = opts.get("out", "data/grasp_states/scripted")
     if opts.get("policy"):
         from vdemo.training.place_starts import (
@@ -41,4 +40,4 @@ def main(argv: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    run_cli(main, sys.argv[1:])

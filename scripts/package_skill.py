@@ -15,17 +15,15 @@ The skill folder is replaced only once every file of the new one is written.
 import subprocess
 import sys
 
-from omegaconf import OmegaConf
-
-from vdemo.config import repo_path
+from vdemo.cli import parse_options, run_cli
+from vdemo.config import ConfigError, repo_path
 from vdemo.training.package import package_run
 
 
 def main(argv: list[str]) -> None:
-    opts = OmegaConf.from_dotlist(argv)
-    unknown = set(opts) - {"skill", "runs", "checkpoint", "out", "grasp_type"}
-    if unknown:
-        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose skill, runs, checkpoint, out, grasp_type")
+    opts = parse_options(argv, ("skill", "runs", "checkpoint", "out", "grasp_type"))
+    if "runs" not in opts or ("skill" not in opts and "out" not in opts):
+        raise ConfigError("give runs=[<run folder>, ...] and skill=<name> (or out=<skill folder>)")
     runs = [repo_path(r) for r in opts.runs]
     skill_dir = repo_path(opts.get("out") or f"skills/{opts.skill}")
 
@@ -39,4 +37,4 @@ def main(argv: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    run_cli(main, sys.argv[1:])

@@ -11,8 +11,7 @@ Writes selection.csv into the run folder, best first.
 import sys
 from pathlib import Path
 
-from omegaconf import OmegaConf
-
+from vdemo.cli import int_option, parse_options, run_cli
 from vdemo.config import repo_path
 from vdemo.training.evaluate import rank_checkpoints
 from vdemo.training.trainer import FINAL, SNAPSHOT
@@ -22,17 +21,15 @@ def main(argv: list[str]) -> None:
     if not argv or "=" in argv[0]:
         raise SystemExit(__doc__)
     run = repo_path(argv[0])
-    opts = OmegaConf.from_dotlist(argv[1:])
-    unknown = set(opts) - {"episodes", "seeds", "first_seed", "grasp_types"}
-    if unknown:
-        raise SystemExit(f"unknown option(s) {sorted(unknown)}: choose episodes, seeds, first_seed, grasp_types")
+    opts = parse_options(argv[1:], ("episodes", "seeds", "first_seed", "grasp_types"))
+    episodes, seeds = int_option(opts, "episodes", 200, lo=1), int_option(opts, "seeds", 1, lo=1)
+    first_seed = int_option(opts, "first_seed", 100, lo=0)
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + ([run / FINAL] if (run / FINAL).exists() else [])
     if not paths:
         raise SystemExit(f"{run}: no {SNAPSHOT}*.pt or {FINAL} (train with logger.snapshot_every=N)")
-    first_seed = int(opts.get("first_seed", 100))
     if first_seed < 5:
         print("warning: selecting on seeds that evaluate.py reports on (0-4 by default)")
-    df = rank_checkpoints(paths, int(opts.get("episodes", 200)), int(opts.get("seeds", 1)), first_seed,
+    df = rank_checkpoints(paths, episodes, seeds, first_seed,
                           tuple(opts.get("grasp_types", ["top", "side"])))
     df.to_csv(run / "selection.csv", index=False)
     print(df.to_string(index=False))
@@ -40,4 +37,4 @@ def main(argv: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    run_cli(main, sys.argv[1:])

@@ -89,7 +89,7 @@ def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None,
 
 def ci(series_by_seed) -> str:
     mean, half = t_interval(list(series_by_seed))
-    return f"{100 * mean:.0f} ± {100 * (0 if np.isnan(half) else half):.1f}"
+    return f"{100 * mean:.0f} ± {100 * (0 if half is None else half):.1f}"
 
 
 def pick_and_place_table(df: pd.DataFrame) -> str:

@@ -17,11 +17,11 @@ def run_episodes(policy, cfg, episodes: int, seed: int, grasp_states=None) -> li
     return [bool(deterministic_episode(policy, env, seed * 100_000 + i)["success"].item()) for i in range(episodes)]
 
 
-def t_interval(rates: list[float], confidence: float = 0.95) -> tuple[float, float]:
-    """(mean, half-width) of the t-interval over per-seed rates."""
+def t_interval(rates: list[float], confidence: float = 0.95) -> tuple[float, float | None]:
+    """(mean, half-width) of the t-interval over per-seed rates; one seed has no interval (None)."""
     rates = np.asarray(rates, float)
     if len(rates) < 2:
-        return float(rates.mean()), float("nan")
+        return float(rates.mean()), None
     half = stats.t.ppf((1 + confidence) / 2, len(rates) - 1) * rates.std(ddof=1) / np.sqrt(len(rates))
     return float(rates.mean()), float(half)
 
