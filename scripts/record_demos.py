@@ -4,16 +4,16 @@
 ``demos.operator=spacemouse`` needs ``pip install -e '.[spacemouse]'`` and the device.
 """
 
+import sys
 import time
 
 import hydra
 from omegaconf import DictConfig
 from tqdm import tqdm
 
+from vdemo.cli import is_user_error
 from vdemo.collectors.recorder import record
 from vdemo.config import register_configs, validate
-
-register_configs()
 
 
 def viewer_hook(cfg):
@@ -42,7 +42,16 @@ def viewer_hook(cfg):
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    validate(cfg)
+    try:
+        validate(cfg)
+        run(cfg)
+    except Exception as err:
+        if not is_user_error(err):
+            raise
+        sys.exit(f"error: {err}")
+
+
+def run(cfg) -> None:
     kwargs = {}
     if cfg.demos.operator == "keyboard":
         factory, on_step = viewer_hook(cfg)
@@ -50,7 +59,7 @@ def main(cfg: DictConfig) -> None:
     bar = tqdm(total=cfg.demos.n, desc=f"{cfg.task.name} demos", unit="ep")
 
     def progress(stats):
-        bar.n = sum(stats.successes.values())
+        bar.n = sum(stats.successes.values()) + sum(stats.existing.values())
         bar.set_postfix(attempts=sum(stats.attempts.values()))
         bar.refresh()
 
@@ -60,4 +69,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    register_configs()
     main()

@@ -112,7 +112,7 @@ def test_failed_episodes_are_counted_and_kept_out(tmp_path):
     stats = record(cfg, operator_factory=lambda *a: Idle())
     assert stats.attempts == {"top": 2, "side": 2} and sum(stats.successes.values()) == 0
     assert stats.failures == {"timeout": 4}
-    assert not any((tmp_path / "d" / "episodes").iterdir())
+    assert not (tmp_path / "d").exists()  # no episode: no dataset folder left behind
 
 
 def test_keyboard_operator_moves_rotates_and_toggles():
@@ -158,3 +158,54 @@ def test_committed_demo_datasets_match_the_envs():
     info = json.loads((repo_path("data/demos/grasp_scripted") / "info.json").read_text())
     assert info["task"] == "grasp"
     assert torch.isfinite(grasp.episode(0)["observation"]).all()
+
+
+def test_append_after_a_kill_continues_the_seeds_and_keeps_every_grasp_state(tmp_path):
+    from vdemo.config import load_config
+
+    out = tmp_path / "grasp"
+    overrides = ["task=grasp", "stage=random_height", "demos.n=4", f"demos.out={out}"]
+
+    def kill_after_two(stats):
+        if sum(stats.successes.values()) == 2:
+            raise KeyboardInterrupt  # what a kill does between two episodes
+
+    with pytest.raises(KeyboardInterrupt):
+        record(load_config(overrides), progress=kill_after_two)
+    assert len(DemoDataset(out, GRASP_LAYOUT)) == 2
+    assert load_grasp_states(out / "grasp_states").batch_size[0] == 2  # written per episode
+    stats = record(load_config([*overrides, "demos.append=true"]))
+    assert stats.existing == {"top": 2, "side": 0} and stats.successes == {"side": 2}  # topped up to n
+    ds = DemoDataset(out, GRASP_LAYOUT)
+    seeds = [ds.meta(i)["seed"] for i in range(len(ds))]
+    assert len(ds) == 4 and len(set(seeds)) == 4 and seeds == sorted(seeds)
+    assert [ds.meta(i)["grasp_type"] for i in range(4)] == ["top", "top", "side", "side"]
+    states = load_grasp_states(out / "grasp_states")
+    assert states.batch_size[0] == 4
+    assert torch.allclose(states["object_height"], torch.tensor([ds.meta(i)["grasp_state"]["object_height"]
+                                                                 for i in range(4)], dtype=torch.float64))
+    # nothing left to record: the dataset is full
+    again = record(load_config([*overrides, "demos.append=true"]))
+    assert again.attempts == {} and len(DemoDataset(out, GRASP_LAYOUT)) == 4
+
+
+def test_a_second_recorder_into_the_same_dataset_is_refused(grasp_demos):
+    from vdemo import storage
+    from vdemo.config import load_config
+
+    out, _ = grasp_demos
+    with storage.folder_lock(out, "recorder"):
+        with pytest.raises(storage.StorageError, match="another recorder"):
+            record(load_config(["task=grasp", "demos.n=1", f"demos.out={out}", "demos.append=true"]))
+    assert len(DemoDataset(out, GRASP_LAYOUT)) == 4
+
+
+def test_a_tampered_grasp_state_is_refused(grasp_demos):
+    from vdemo.collectors.demos import grasp_state_record
+
+    out, _ = grasp_demos
+    meta = json.loads((out / "episodes" / "000000" / "episode.json").read_text())
+    assert grasp_state_record(meta, out) is not None
+    meta["grasp_state"]["object_mass"] = 9.0
+    with pytest.raises(DatasetError, match="checksum"):
+        grasp_state_record(meta, out)

@@ -7,7 +7,8 @@ Layout (robomimic/LeRobot style, TorchRL-native):
                                      (observation, action.move, action.grip, next.*)
     <dataset>/episodes/000007/episode.json
                                      seed, grasp type, success, failure, steps, the env config
-                                     it was recorded with, and a checksum of every tensor
+                                     it was recorded with, a checksum of every tensor, and for
+                                     a successful grasp its end state (the place task's start)
 
 An episode is written to a temporary folder and renamed into place, so a run killed midway
 leaves every earlier episode readable. ``DemoDataset`` checks the layout against the env's
@@ -22,6 +23,7 @@ import json
 import uuid
 from pathlib import Path
 
+import numpy as np
 import torch
 from omegaconf import OmegaConf
 from tensordict import TensorDict
@@ -74,7 +76,7 @@ class DemoWriter:
         done = [int(p.name) for p in (self.path / "episodes").iterdir() if p.name.isdigit()]
         return max(done, default=-1) + 1
 
-    def write(self, steps: TensorDict, meta: dict, cfg) -> Path:
+    def write(self, steps: TensorDict, meta: dict, cfg, grasp_state: dict | None = None) -> Path:
         steps = steps.select(*STEP_KEYS).cpu()
         index = self.next_index()
         final = self.path / "episodes" / f"{index:06d}"
@@ -83,9 +85,34 @@ class DemoWriter:
         meta = dict(meta, steps=int(steps.batch_size[0]), index=index,
                     env_config=OmegaConf.to_container(cfg, resolve=True) if OmegaConf.is_config(cfg) else cfg,
                     sha256={_key(k): _digest(steps[k]) for k in STEP_KEYS})
+        if grasp_state is not None:
+            record = {k: np.asarray(v, float).tolist() for k, v in grasp_state.items()}
+            meta.update(grasp_state=record, grasp_state_sha256=_record_digest(record))
         (tmp / EPISODE).write_text(json.dumps(meta, indent=1))
         tmp.rename(final)
         return final
+
+
+def episode_metas(path: str | Path) -> list[dict]:
+    """The metadata of every complete episode of a dataset folder, in order ([] if none)."""
+    folder = Path(path) / "episodes"
+    if not folder.is_dir():
+        return []
+    return [json.loads((p / EPISODE).read_text()) for p in sorted(folder.iterdir()) if p.name.isdigit()]
+
+
+def _record_digest(record: dict) -> str:
+    return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
+
+
+def grasp_state_record(meta: dict, where) -> dict | None:
+    """An episode's stored grasp end state (checked against its checksum), or None."""
+    record = meta.get("grasp_state")
+    if record is None:
+        return None
+    if _record_digest(record) != meta.get("grasp_state_sha256"):
+        raise DatasetError(f"{where}: grasp_state does not match its checksum")
+    return record
 
 
 def _atomic_text(path: Path, text: str) -> None:
