@@ -1,5 +1,6 @@
 # `python scripts/deploy.py task=pick_and_place object=wine_glass mode=top seed=0`
 defaults:
+  - deploy_schema
   - robot: panda
   - task: pick_and_place      # pick_and_place | clear_and_place (its HTN domain)
   - _self_

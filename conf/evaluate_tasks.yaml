@@ -3,6 +3,7 @@
 # `python scripts/evaluate_tasks.py -m experiment=pick_and_place objects=[cylinder],[cube]`.
 defaults:
   - deploy
+  - evaluate_tasks_schema     # after deploy: it extends deploy's schema with the keys below
   - _self_
 
 experiment: pick_and_place

@@ -1,5 +1,6 @@
 # `python scripts/plan.py domain=clear_and_place problem.obstacles=5 seed=0`
 defaults:
+  - plan_schema
   - domain: pick_and_place
   - _self_
 

@@ -9,6 +9,7 @@ scripted virtual operator as a stand-in for them.
 
 import sys
 
+from vdemo.cli import run_cli
 from vdemo.envs.render import write_video
 from vdemo.planning.deploy import compose_deploy_config, run_episode
 
@@ -40,4 +41,4 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(run_cli(main, sys.argv[1:]))

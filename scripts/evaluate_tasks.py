@@ -9,6 +9,7 @@ decisions, seconds), table.md and chart.png into the Hydra run folder; while it 
 finished episode is appended to results.partial.csv.
 """
 
+import sys
 from pathlib import Path
 
 import hydra
@@ -17,11 +18,20 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 from tqdm import tqdm
 
+from vdemo.cli import is_user_error
+from vdemo.config import register_configs
+from vdemo.deploy_config import validate_evaluate_tasks
 from vdemo.planning import evaluation as ev
 
 
 @hydra.main(config_path="../conf", config_name="evaluate_tasks", version_base="1.3")
 def main(cfg: DictConfig) -> None:
+    try:
+        validate_evaluate_tasks(cfg)
+    except Exception as err:
+        if not is_user_error(err):
+            raise
+        sys.exit(f"error: {err}")
     out = Path(HydraConfig.get().runtime.output_dir)
     operators: list[dict] = []
     partial = out / "results.partial.csv"  # an episode a row as it ends: a killed run keeps them
@@ -48,4 +58,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    register_configs()
     main()

@@ -6,6 +6,7 @@
 
 import sys
 
+from vdemo.cli import run_cli
 from vdemo.planning.load import compose_plan_config
 from vdemo.planning.planner import PlanningError
 from vdemo.planning.session import describe_state, setup_from_config
@@ -31,4 +32,4 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(run_cli(main, sys.argv[1:]))

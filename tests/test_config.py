@@ -54,3 +54,78 @@ def test_make_env_validates_too(make_cfg):
     cfg.task.max_steps = 0
     with pytest.raises(ConfigError, match="task.max_steps"):
         make_env(cfg)
+
+
+@pytest.mark.parametrize("override, key", [
+    ("stage.phases.0.lr=0", "stage.phases.0.lr"),
+    ("stage.phases.1.frames=0", "stage.phases.1.frames"),
+    ("algo.ppo.gamma=1.5", "algo.ppo.gamma"),
+    ("algo.ppo.lmbda=0", "algo.ppo.lmbda"),
+    ("algo.ppo.clip=-0.1", "algo.ppo.clip"),
+    ("algo.gail.strength=-1", "algo.gail.strength"),
+    ("algo.bc.strength=-1", "algo.bc.strength"),
+    ("algo.bc.minibatch=0", "algo.bc.minibatch"),
+    ("logger.checkpoint_every=0", "logger.checkpoint_every"),
+    ("collector.frames_per_batch=8", "collector.frames_per_batch"),
+    ("demos.style.speed=-0.004", "demos.style.speed"),
+    ("demos.style.pause_len=[5,2]", "demos.style.pause_len"),
+    ("demos.max_attempts=0", "demos.max_attempts"),
+])
+def test_training_and_demo_values_that_cannot_work_name_their_key(override, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        load_config([override])
+
+
+def test_task_phases_are_checked_too():
+    with pytest.raises(ConfigError, match=r"task\.stage_phases\.random_height\.0\.lr"):
+        load_config(["task=place", "stage=random_height", "+task.stage_phases.random_height=[{name: a, lr: -1}]"])
+
+
+@pytest.mark.parametrize("name, override, key", [
+    ("deploy", "runtime.max_translation=-0.005", "runtime.max_translation"),
+    ("deploy", "runtime.place_speed_scale=2", "runtime.place_speed_scale"),
+    ("deploy", "runtime.grasp_yaw=sideways", "runtime.grasp_yaw"),
+    ("deploy", "obstacles=-1", "obstacles"),
+    ("deploy", "object=glass", "object"),
+    ("deploy", "mode=diag", "mode"),
+    ("plan", "problem.object=glass", "problem.object"),
+    ("plan", "problem.obstacles=-2", "problem.obstacles"),
+    ("evaluate_tasks", "modes=[diag]", "modes"),
+    ("evaluate_tasks", "objects=[cylinder,glass]", "objects"),
+    ("evaluate_tasks", "seeds=0", "seeds"),
+])
+def test_deployment_values_that_cannot_work_name_their_key(name, override, key):
+    from vdemo.config import compose
+    from vdemo.deploy_config import validate_deploy, validate_evaluate_tasks, validate_plan
+
+    check = {"deploy": validate_deploy, "plan": validate_plan, "evaluate_tasks": validate_evaluate_tasks}[name]
+    check(compose(name, []))  # the shipped values pass
+    with pytest.raises(ConfigError, match=f"^{key.replace('.', '[.]')}="):
+        check(compose(name, [override]))
+
+
+def test_deployment_scripts_refuse_bad_values_before_any_work(tmp_path):
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    for args in (["scripts/plan.py", "problem.object=glass"], ["scripts/deploy.py", "runtime.max_translation=-1"],
+                 ["scripts/evaluate_tasks.py", "modes=[diag]", f"hydra.run.dir={tmp_path}"],
+                 ["scripts/deploy.py", "runtime.max_translatio=1"]):
+        out = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=120)
+        assert out.returncode != 0 and out.stderr.startswith("error: ") and "Traceback" not in out.stderr, out.stderr
+    assert not (tmp_path / "results.csv").exists()
+
+
+def test_a_missing_menagerie_names_the_model_and_the_variable(monkeypatch, tmp_path):
+    from vdemo.robots.arm import RobotConfigError, menagerie_spec
+
+    monkeypatch.setenv("MENAGERIE_ROOT", str(tmp_path / "nowhere"))
+    with pytest.raises(RobotConfigError, match="'franka_emika_panda'.*MENAGERIE_ROOT=.*nowhere does not hold it"):
+        menagerie_spec("franka_emika_panda", "panda", "panda")
+    monkeypatch.delenv("MENAGERIE_ROOT")
+    monkeypatch.setenv("MENAGERIE_CACHE_DIR", str(tmp_path / "cache"))  # empty cache, and no server answers
+    monkeypatch.setenv("MENAGERIE_BASE_URL", "http://127.0.0.1:9")
+    with pytest.raises(RobotConfigError, match="offline, set MENAGERIE_ROOT"):
+        menagerie_spec("franka_emika_panda", "panda", "panda")

@@ -38,7 +38,8 @@ def int_option(opts, key: str, default: int, lo: int | None = None) -> int:
 def is_user_error(err: BaseException) -> bool:
     """The project's own errors about input (they all derive from ValueError), and missing files."""
     return isinstance(err, FileNotFoundError) or (
-        isinstance(err, ValueError) and type(err).__module__.startswith("vdemo."))
+        isinstance(err, ValueError) and type(err).__module__.startswith("vdemo.")) or (
+        type(err).__name__ == "ConfigCompositionException")  # Hydra: a misspelt key or a bad value
 
 
 def run_cli(main, argv: list[str]):

@@ -238,7 +238,7 @@ class DemosConfig:
     top_fraction: float = 0.5  # grasp: share of top grasps (paper: 25 top + 25 side)
     keep_failures: bool = False
     append: bool = False  # add to an existing dataset (e.g. after a killed run) instead of refusing
-    max_attempts: int = 0  # 0: 3 x n
+    max_attempts: int | None = None  # episodes to try at most per grasp type; None: 3 x n
     style: OperatorStyle = field(default_factory=OperatorStyle)
 
 
@@ -270,6 +270,9 @@ def register_configs() -> None:
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     cs.store(group="preset", name="preset_schema", node=PresetConfig)
+    from vdemo.deploy_config import register_deploy_configs  # it imports ConfigError from here
+
+    register_deploy_configs()
 
 
 def compose(config_name: str, overrides: list[str] | None = None) -> DictConfig:
@@ -317,6 +320,21 @@ def _range(cfg: DictConfig, key: str, lo: float | None = None, hi: float | None 
     for v in values:
         if (lo is not None and v < lo) or (hi is not None and v > hi):
             raise ConfigError(f"{key}={value} is out of range [{lo}, {hi}]")
+
+
+def _above(cfg: DictConfig, key: str, lo: float, hi: float | None = None):
+    """lo < value (<= hi): a bound that the value itself may not take."""
+    value = OmegaConf.select(cfg, key)
+    if not value > lo or (hi is not None and value > hi):
+        raise ConfigError(f"{key}={value} must be in ({lo}, {hi if hi is not None else 'inf'}]")
+
+
+def _phases(cfg: DictConfig):
+    named = {"stage.phases": cfg.stage.phases, **{f"task.stage_phases.{k}": v for k, v in cfg.task.stage_phases.items()}}
+    for where, phases in named.items():
+        for i in range(len(phases)):
+            _above(cfg, f"{where}.{i}.lr", 0.0)
+            _range(cfg, f"{where}.{i}.frames", 1, None)
 
 
 def _interval(cfg: DictConfig, key: str, lo: float, hi: float, n: int = 2):
@@ -392,3 +410,29 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "algo.ppo.epochs", 1, None)
     if cfg.preset.phase_frames is not None:
         _range(cfg, "preset.phase_frames", 1, None)
+    _phases(cfg)
+    _above(cfg, "algo.ppo.gamma", 0.0, 1.0)
+    _above(cfg, "algo.ppo.lmbda", 0.0, 1.0)
+    for key in ("ppo.clip", "ppo.clip_final", "ppo.entropy", "ppo.entropy_final", "ppo.critic_coeff", "ppo.lr_final",
+                "gail.strength", "gail.gp_lambda", "bc.strength", "bc.batches_per_update"):
+        _range(cfg, f"algo.{key}", 0.0, None)
+    _above(cfg, "algo.gail.lr", 0.0)
+    for key in ("bc.minibatch", "bc.epochs", "ppo.hidden", "gail.hidden"):
+        _range(cfg, f"algo.{key}", 1, None)
+    _range(cfg, "logger.checkpoint_every", 1, None)
+    _range(cfg, "logger.snapshot_every", 0, None)
+    _range(cfg, "collector.max_grad_norm", 0.0, None)
+    if cfg.collector.frames_per_batch < cfg.collector.num_envs:
+        raise ConfigError(f"collector.frames_per_batch={cfg.collector.frames_per_batch} is below "
+                          f"collector.num_envs={cfg.collector.num_envs}: every env needs a frame per batch")
+    if cfg.demos.max_attempts is not None:
+        _range(cfg, "demos.max_attempts", 1, None)
+    style = "demos.style"
+    _above(cfg, f"{style}.speed", 0.0)
+    _range(cfg, f"{style}.speed_jitter", 0.0, 0.99)  # a speed of (1 +- jitter) x speed stays positive
+    _range(cfg, f"{style}.pose_noise", 0.0, None)
+    _range(cfg, f"{style}.pause_prob", 0.0, 1.0)
+    _range(cfg, f"{style}.hold_after_grasp", 0, None)
+    pause = list(cfg.demos.style.pause_len)
+    if len(pause) != 2 or pause[0] < 0 or pause[1] <= pause[0]:
+        raise ConfigError(f"{style}.pause_len={pause} must be [low, high) decisions with 0 <= low < high")

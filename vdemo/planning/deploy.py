@@ -120,7 +120,8 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
 def compose_deploy_config(overrides: list[str]):
     from vdemo.config import compose
 
+    from vdemo.deploy_config import validate_deploy
+
     cfg = compose("deploy", overrides)
-    if cfg.task.name not in ("pick_and_place", "clear_and_place"):
-        raise ValueError(f"task={cfg.task.name}: deploy runs pick_and_place or clear_and_place")
+    validate_deploy(cfg)
     return cfg

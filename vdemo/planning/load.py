@@ -10,7 +10,11 @@ from vdemo.planning.repository import SkillRepository
 
 
 def compose_plan_config(overrides: list[str] | None = None):
-    return compose("plan", overrides)
+    from vdemo.deploy_config import validate_plan
+
+    cfg = compose("plan", overrides)
+    validate_plan(cfg)
+    return cfg
 
 
 def build_domain(domain_cfg, skills_dir) -> tuple[Domain, SkillRepository]:

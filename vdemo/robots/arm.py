@@ -9,6 +9,7 @@ own position actuators then track the IK joint targets while MuJoCo steps the sc
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import mink
@@ -24,10 +25,24 @@ class RobotConfigError(ValueError):
     """The robot config names something the Menagerie model does not have."""
 
 
-def load_robot_spec(rcfg) -> mujoco.MjSpec:
+def menagerie_spec(name: str, entry: str, robot: str) -> mujoco.MjSpec:
+    """A Menagerie model's MjSpec; offline without a local copy, a message that says so."""
     import mujoco_menagerie
+    from mujoco_menagerie._errors import MenagerieError
 
-    spec = mujoco_menagerie.get(rcfg.menagerie).spec(rcfg.entry)
+    try:
+        return mujoco_menagerie.get(name).spec(entry)
+    except MenagerieError as err:
+        root = os.environ.get("MENAGERIE_ROOT")
+        where = (f"MENAGERIE_ROOT={root} does not hold it" if root else
+                 "it is not cached and could not be downloaded; offline, set MENAGERIE_ROOT to a local copy of "
+                 "MuJoCo Menagerie (the tests use ../shared/menagerie)")
+        raise RobotConfigError(f"robot {robot}: Menagerie model {name!r} (entry {entry!r}) could not be had: {where} "
+                               f"({type(err).__name__}: {str(err)[:200]})") from None
+
+
+def load_robot_spec(rcfg) -> mujoco.MjSpec:
+    spec = menagerie_spec(rcfg.menagerie, rcfg.entry, rcfg.name)
     try:
         body = spec.body(rcfg.ee_body)
     except Exception:  # noqa: BLE001 - MjSpec raises different errors per version

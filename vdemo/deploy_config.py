@@ -1,0 +1,228 @@
+"""Typed schemas and range checks of the planning and deployment configs (``conf/plan.yaml``,
+``conf/deploy.yaml``, ``conf/evaluate_tasks.yaml``).
+
+The YAML files hold the values and their reasons; these dataclasses hold the types (every
+field ``MISSING``, so a value has one home), so Hydra rejects a misspelt key, and
+``validate_*`` rejects a value that cannot work before a scene is built, naming the key.
+The robot and the HTN domain have schemas of their own (their loaders check them).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+from vdemo.config import ConfigError
+
+OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects (vdemo/envs/objects.py)
+MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
+DEPLOY_TASKS = ("pick_and_place", "clear_and_place")
+POLICIES = ("skills", "scripted")
+
+
+@dataclass
+class RuntimeConfig:
+    replan: bool = MISSING
+    max_replans: int = MISSING
+    control_timestep: float = MISSING
+    max_translation: float = MISSING
+    max_rotation_deg: float = MISSING
+    move_speed: float = MISSING
+    carry_speed: float = MISSING
+    carry_noslip_iterations: int = MISSING
+    turn_speed_deg: float = MISSING
+    turn_tolerance_deg: float = MISSING
+    grasp_yaw: str = MISSING
+    reach_tolerance: float = MISSING
+    approach_height: float = MISSING
+    approach_clearance: float = MISSING
+    carry_height: float = MISSING
+    lift_height: float = MISSING
+    lift_success: float = MISSING
+    pick_steps: int = MISSING
+    side_descend_tilt_deg: float = MISSING
+    top_close_centring: float = MISSING
+    top_pick_holds_grip: bool = MISSING
+    miss_patience: int = MISSING
+    place_steps: int = MISSING
+    place_speed_scale: float = MISSING
+    place_holds_grip: bool = MISSING
+    release_decisions: int = MISSING
+    retreat_distance: float = MISSING
+    release_patience: int = MISSING
+    drop_distance: float = MISSING
+    n_place: int = MISSING
+    place_region: str = MISSING
+    zone_radius: float = MISSING
+    zone_tolerance: float = MISSING
+    upright_max_deg: float = MISSING
+    disposal_xy: list[float] = MISSING
+    home_xy: list[float] = MISSING
+
+
+@dataclass
+class WorkspaceConfig:
+    x: list[float] = MISSING
+    y: list[float] = MISSING
+    cell: float = MISSING
+    object_spacing: float = MISSING
+    box_spacing: float = MISSING
+
+
+@dataclass
+class DeployTaskConfig:
+    name: str = MISSING
+
+
+@dataclass
+class DeployConfig:
+    robot: Any = MISSING
+    task: DeployTaskConfig = MISSING
+    object: str = MISSING
+    mode: str = MISSING
+    obstacles: int = MISSING
+    seed: int = MISSING
+    render: bool = MISSING
+    out: str | None = MISSING
+    policy: str = MISSING
+    skills: str = MISSING
+    runtime: RuntimeConfig = field(default_factory=RuntimeConfig)
+    workspace: WorkspaceConfig = field(default_factory=WorkspaceConfig)
+
+
+@dataclass
+class EvaluateTasksConfig(DeployConfig):
+    experiment: str = MISSING
+    objects: list[str] = MISSING
+    modes: list[str] = MISSING
+    obstacle_counts: list[int] = MISSING
+    seeds: int = MISSING
+    episodes: int = MISSING
+
+
+@dataclass
+class GridConfig:
+    cell: float = MISSING
+    x: list[float] = MISSING
+    y: list[float] = MISSING
+    corridor: int | None = MISSING
+    corridor_width: int = MISSING
+
+
+@dataclass
+class ProblemConfig:
+    object: str = MISSING
+    mode: str = MISSING
+    obstacles: int = MISSING
+    grid: GridConfig = field(default_factory=GridConfig)
+
+
+@dataclass
+class PlannerConfig:
+    max_depth: int = MISSING
+    max_expansions: int = MISSING
+
+
+@dataclass
+class PlanConfig:
+    domain: Any = MISSING
+    seed: int = MISSING
+    skills: str = MISSING
+    problem: ProblemConfig = field(default_factory=ProblemConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+
+
+def register_deploy_configs() -> None:
+    cs = ConfigStore.instance()
+    cs.store(name="deploy_schema", node=DeployConfig)
+    cs.store(name="evaluate_tasks_schema", node=EvaluateTasksConfig)
+    cs.store(name="plan_schema", node=PlanConfig)
+
+
+def _check(cfg: DictConfig, key: str, ok, why: str) -> None:
+    value = OmegaConf.select(cfg, key)
+    values = list(value) if OmegaConf.is_list(value) else [value]
+    if not all(ok(v) for v in values):
+        raise ConfigError(f"{key}={value} {why}")
+
+
+def _positive(cfg, *keys):
+    for key in keys:
+        _check(cfg, key, lambda v: v > 0, "must be > 0")
+
+
+def _at_least(cfg, lo, *keys):
+    for key in keys:
+        _check(cfg, key, lambda v: v >= lo, f"must be >= {lo}")
+
+
+def _one_of(cfg, key, allowed):
+    _check(cfg, key, lambda v: v in allowed, f"is unknown; choose from {list(allowed)}")
+
+
+def _pair(cfg, key, ordered: bool):
+    value = list(OmegaConf.select(cfg, key))
+    if len(value) != 2:
+        raise ConfigError(f"{key}={value} must have 2 entries")
+    if ordered and not value[0] < value[1]:
+        raise ConfigError(f"{key}={value}: the lower bound must be below the upper bound")
+
+
+def validate_runtime(cfg: DictConfig) -> None:
+    """``cfg``: a deploy config (its ``runtime`` and ``workspace`` blocks)."""
+    _positive(cfg, *(f"runtime.{k}" for k in (
+        "control_timestep", "max_translation", "max_rotation_deg", "move_speed", "carry_speed", "turn_speed_deg",
+        "turn_tolerance_deg", "reach_tolerance", "approach_height", "carry_height", "drop_distance",
+        "zone_radius", "upright_max_deg")))
+    _at_least(cfg, 0, *(f"runtime.{k}" for k in (
+        "max_replans", "carry_noslip_iterations", "approach_clearance", "lift_height", "lift_success",
+        "side_descend_tilt_deg", "top_close_centring", "miss_patience", "retreat_distance", "zone_tolerance")))
+    _at_least(cfg, 1, *(f"runtime.{k}" for k in ("pick_steps", "place_steps", "release_decisions",
+                                                  "release_patience", "n_place")))
+    _check(cfg, "runtime.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
+    _check(cfg, "runtime.side_descend_tilt_deg", lambda v: v <= 90, "must be <= 90")
+    _check(cfg, "runtime.upright_max_deg", lambda v: v <= 90, "must be <= 90")
+    _one_of(cfg, "runtime.grasp_yaw", ("clearance", "keep"))
+    _one_of(cfg, "runtime.place_region", ("box", "zone"))
+    _pair(cfg, "runtime.disposal_xy", ordered=False)
+    _pair(cfg, "runtime.home_xy", ordered=False)
+    _pair(cfg, "workspace.x", ordered=True)
+    _pair(cfg, "workspace.y", ordered=True)
+    _positive(cfg, "workspace.cell")
+    _at_least(cfg, 0, "workspace.object_spacing", "workspace.box_spacing")
+
+
+def validate_deploy(cfg: DictConfig) -> None:
+    _one_of(cfg, "task.name", DEPLOY_TASKS)
+    _one_of(cfg, "object", OBJECTS)
+    _one_of(cfg, "mode", MODES)
+    _at_least(cfg, 0, "obstacles")
+    _one_of(cfg, "policy", POLICIES)
+    validate_runtime(cfg)
+
+
+def validate_evaluate_tasks(cfg: DictConfig) -> None:
+    validate_deploy(cfg)
+    _one_of(cfg, "experiment", DEPLOY_TASKS)
+    _one_of(cfg, "objects", OBJECTS)
+    _one_of(cfg, "modes", MODES)
+    _at_least(cfg, 0, "obstacle_counts")
+    _at_least(cfg, 1, "seeds", "episodes")
+    for key in ("objects", "modes", "obstacle_counts"):
+        if len(OmegaConf.select(cfg, key)) == 0:
+            raise ConfigError(f"{key} is empty")
+
+
+def validate_plan(cfg: DictConfig) -> None:
+    _one_of(cfg, "problem.object", OBJECTS)
+    _one_of(cfg, "problem.mode", MODES)
+    _at_least(cfg, 0, "problem.obstacles")
+    _pair(cfg, "problem.grid.x", ordered=True)
+    _pair(cfg, "problem.grid.y", ordered=True)
+    _positive(cfg, "problem.grid.cell")
+    _at_least(cfg, 1, "problem.grid.corridor_width", "planner.max_depth", "planner.max_expansions")
+    if cfg.problem.grid.corridor is not None:
+        _at_least(cfg, 1, "problem.grid.corridor")
