@@ -12,8 +12,8 @@ Layout (robomimic/LeRobot style, TorchRL-native):
 
 An episode is written to a temporary folder and renamed into place, so a run killed midway
 leaves every earlier episode readable. ``DemoDataset`` checks the layout against the env's
-and every checksum, reads without pickle and refuses fields it does not know, and ``demo_buffer`` serves the transitions to GAIL and BC through one
-TorchRL replay buffer.
+and every checksum, reads without pickle and refuses fields it does not know, and
+``demo_buffer`` serves the transitions to GAIL and BC through one TorchRL replay buffer.
 """
 
 from __future__ import annotations

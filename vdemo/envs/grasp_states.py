@@ -3,8 +3,9 @@
 One record per successful grasp: object size and mass, the object's pose in the gripper
 base frame, the gripper's world orientation and the finger opening. Stored as a
 memory-mapped TensorDict folder, written to a temporary folder and renamed into place so a
-killed writer never leaves a half dataset, and read back without pickle (unknown fields refused). Any grasp source (scripted operator, learned
-policy) writes through ``save_grasp_states``; ``load_grasp_states`` checks every field.
+killed writer never leaves a half dataset. Any grasp source (scripted operator, learned
+policy) writes through ``save_grasp_states``; ``load_grasp_states`` reads without pickle,
+refuses unknown fields and checks every field against its checksum.
 """
 
 from __future__ import annotations
