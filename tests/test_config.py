@@ -129,3 +129,14 @@ def test_a_missing_menagerie_names_the_model_and_the_variable(monkeypatch, tmp_p
     monkeypatch.setenv("MENAGERIE_BASE_URL", "http://127.0.0.1:9")
     with pytest.raises(RobotConfigError, match="offline, set MENAGERIE_ROOT"):
         menagerie_spec("franka_emika_panda", "panda", "panda")
+
+
+def test_a_stored_config_with_the_old_max_attempts_still_loads():
+    import yaml
+
+    from conftest import ROOT
+    from vdemo.config import config_from_dict
+
+    stored = yaml.safe_load((ROOT / "skills" / "place" / "config.yaml").read_text())
+    stored["demos"]["max_attempts"] = 0  # "3 x n" before it became optional
+    assert config_from_dict(stored).demos.max_attempts is None

@@ -308,7 +308,11 @@ def stage_plan(cfg) -> tuple[list, str | None]:
 
 
 def config_from_dict(data: dict) -> DictConfig:
-    """A stored config (e.g. a dataset episode's) back into the typed schema, validated."""
+    """A stored config (e.g. a dataset episode's) back into the typed schema, validated.
+    Configs stored before ``demos.max_attempts`` became optional wrote 0 for "3 x n"."""
+    data = dict(data)
+    if isinstance(data.get("demos"), dict) and data["demos"].get("max_attempts") == 0:
+        data["demos"] = dict(data["demos"], max_attempts=None)
     cfg = OmegaConf.merge(OmegaConf.structured(VdemoConfig), data)
     validate(cfg)
     return cfg
