@@ -9,7 +9,7 @@ Writes results.csv, operators.csv, table.md and chart.png into the first argumen
 import argparse
 from pathlib import Path
 
-from vdemo.planning import evaluation as ev
+from vdemo.deploy import evaluation as ev
 
 
 def main(argv=None) -> None:

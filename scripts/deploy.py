@@ -11,7 +11,7 @@ import sys
 
 from vdemo.cli import run_cli
 from vdemo.envs.render import write_video
-from vdemo.planning.deploy import compose_deploy_config, run_episode
+from vdemo.deploy.episode import compose_deploy_config, run_episode
 
 
 def main(argv: list[str]) -> int:

@@ -21,7 +21,7 @@ from tqdm import tqdm
 from vdemo.cli import is_user_error
 from vdemo.config import register_configs
 from vdemo.deploy_config import validate_evaluate_tasks
-from vdemo.planning import evaluation as ev
+from vdemo.deploy import evaluation as ev
 
 
 @hydra.main(config_path="../conf", config_name="evaluate_tasks", version_base="1.3")

@@ -119,7 +119,7 @@ def test_deployment_scripts_refuse_bad_values_before_any_work(tmp_path):
 
 
 def test_a_missing_menagerie_names_the_model_and_the_variable(monkeypatch, tmp_path):
-    from vdemo.robots.arm import RobotConfigError, menagerie_spec
+    from vdemo.deploy.arm import RobotConfigError, menagerie_spec
 
     monkeypatch.setenv("MENAGERIE_ROOT", str(tmp_path / "nowhere"))
     with pytest.raises(RobotConfigError, match="'franka_emika_panda'.*MENAGERIE_ROOT=.*nowhere does not hold it"):

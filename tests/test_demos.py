@@ -117,7 +117,7 @@ def test_failed_episodes_are_counted_and_kept_out(tmp_path):
 
 def test_keyboard_operator_moves_rotates_and_toggles():
     from vdemo.collectors.devices import GLFW_CODES, KeyboardOperator
-    from vdemo.envs import geometry as geo
+    from vdemo import geometry as geo
 
     op = KeyboardOperator(step=0.01, angle=np.deg2rad(10))
     op.reset(None, np.array([0, 0, 0.2, 1, 0, 0, 0]))

@@ -5,11 +5,11 @@ import pytest
 from conftest import ROOT
 from omegaconf import OmegaConf
 
-from vdemo.envs.objects import revolution_mesh, sample_object, water_bottle_profile
+from vdemo.deploy.objects import revolution_mesh, sample_object, water_bottle_profile
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
-from vdemo.envs.tabletop import build_tabletop
-from vdemo.robots.adapter import SkillAdapter, SkillFrame
-from vdemo.robots.arm import Robot, RobotConfigError
+from vdemo.deploy.tabletop import build_tabletop
+from vdemo.deploy.adapter import SkillAdapter, SkillFrame
+from vdemo.deploy.arm import Robot, RobotConfigError
 
 RCFG = OmegaConf.load(ROOT / "conf" / "robot" / "panda.yaml")
 
@@ -91,7 +91,7 @@ def test_revolution_mesh_is_closed_and_sized():
 
 
 def test_scripted_stand_in_pick_and_place_on_the_panda():
-    from vdemo.planning.deploy import compose_deploy_config, make_policies, run_episode
+    from vdemo.deploy.episode import compose_deploy_config, make_policies, run_episode
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted", "seed=0"])
     policies = make_policies(cfg, 0)
@@ -137,7 +137,7 @@ def Fumble():
 
 
 def test_runtime_detects_a_failed_operator_and_replans():
-    from vdemo.planning.deploy import (
+    from vdemo.deploy.episode import (
         ScriptedStandIn,
         compose_deploy_config,
         run_episode,
@@ -156,7 +156,7 @@ def test_runtime_detects_a_failed_operator_and_replans():
 def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
     from vdemo.config import load_config
     from vdemo.planning.abstraction import Grid
-    from vdemo.planning.runtime import Runtime
+    from vdemo.deploy.runtime import Runtime
 
     cube = sample_object("cube", np.random.default_rng(0), load_config([]).env.world)
     cfg = OmegaConf.create({"place_region": "box", "zone_radius": 0.02})
@@ -176,7 +176,7 @@ def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
 
 
 def test_predefined_moves_start_and_stop_smoothly():
-    from vdemo.planning.runtime import _min_jerk
+    from vdemo.deploy.runtime import _min_jerk
 
     t = np.linspace(0, 1, 101)
     s = np.array([_min_jerk(x) for x in t])
@@ -185,7 +185,7 @@ def test_predefined_moves_start_and_stop_smoothly():
 
 
 def test_pick_up_starts_clear_above_a_tall_object():
-    from vdemo.planning.deploy import (
+    from vdemo.deploy.episode import (
         ScriptedStandIn,
         compose_deploy_config,
         run_episode,
@@ -216,7 +216,7 @@ class Opener:
 
 @pytest.mark.parametrize("hold", [True, False])
 def test_place_holds_the_grip_when_configured(hold):
-    from vdemo.planning.deploy import (
+    from vdemo.deploy.episode import (
         ScriptedStandIn,
         compose_deploy_config,
         run_episode,
@@ -234,7 +234,7 @@ def test_place_holds_the_grip_when_configured(hold):
 
 
 def test_pick_and_place_table_reports_task_success_with_replans():
-    from vdemo.planning.evaluation import pick_and_place_table
+    from vdemo.deploy.evaluation import pick_and_place_table
 
     # two seeds, one episode each: the first pickUp failed, a replan then finished the task
     rows = [dict(object="cube", mode="lat", seed=s, episode=0, success=True, failed="",
@@ -245,7 +245,7 @@ def test_pick_and_place_table_reports_task_success_with_replans():
 
 def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     """G can flicker off (one pad touching) while the object is still carried."""
-    from vdemo.planning.deploy import (
+    from vdemo.deploy.episode import (
         ScriptedStandIn,
         compose_deploy_config,
         run_episode,
@@ -311,7 +311,7 @@ def test_top_grasp_closes_only_once_the_object_is_centred(scene):
 
 
 def test_top_grasp_centring_gives_up_after_a_bounded_wait(scene):
-    from vdemo.robots.adapter import MAX_CENTRING_DECISIONS
+    from vdemo.deploy.adapter import MAX_CENTRING_DECISIONS
 
     a = _top_adapter(scene, close_centring=0.005)
     a.offset_in_pad_plane = lambda: [(0.05, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # never reached
@@ -335,7 +335,7 @@ def test_top_pick_up_keeps_a_grasped_object(scene, hold):
 
 
 def _pnp_run(folder, objects, policy="skills"):
-    from vdemo.planning.evaluation import write_tables
+    from vdemo.deploy.evaluation import write_tables
 
     rows = [dict(object=o, mode="top", seed=s, episode=e, success=(s + e) % 3 > 0, failed="",
                  pickUp=True, move=True, place=(s + e) % 3 > 0, release=(s + e) % 3 > 0)
@@ -365,7 +365,7 @@ def test_combined_task_tables_equal_one_run(tmp_path):
 
 
 def test_combining_task_tables_refuses_overlap_and_mixed_inputs(tmp_path):
-    from vdemo.planning.evaluation import combine_runs
+    from vdemo.deploy.evaluation import combine_runs
 
     _pnp_run(tmp_path / "a", ["cylinder"])
     _pnp_run(tmp_path / "b", ["cylinder", "cube"])

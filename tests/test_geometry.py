@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.base_task import process_action
 
 

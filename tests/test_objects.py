@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vdemo.config import load_config
-from vdemo.envs.objects import piece_volumes, sample_object
+from vdemo.deploy.objects import piece_volumes, sample_object
 
 
 def _com_height(profile, volumes):

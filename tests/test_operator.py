@@ -4,7 +4,7 @@ import pytest
 from vdemo.collectors.rollout import operator_episode
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import ControllerState, controller_to_action
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.make import make_dm_env, make_env
 
 

@@ -4,10 +4,10 @@ from test_deploy import Hold
 from test_grasp_yaw import _scene
 
 from vdemo.config import load_config
-from vdemo.envs.objects import sample_object
+from vdemo.deploy.objects import sample_object
 from vdemo.planning.abstraction import Grid
-from vdemo.planning.deploy import compose_deploy_config
-from vdemo.planning.runtime import Runtime
+from vdemo.deploy.episode import compose_deploy_config
+from vdemo.deploy.runtime import Runtime
 
 
 def _runtime():
@@ -40,7 +40,7 @@ def test_a_held_object_is_carried_slower_than_an_empty_hand_moves():
 
 
 def test_a_turn_in_place_takes_as_long_as_the_turn_speed_asks_and_arrives():
-    from vdemo.envs import geometry as geo
+    from vdemo import geometry as geo
 
     rt = _runtime()
     q = geo.quat_mul(geo.axis_angle_quat([0, 0, 1], np.deg2rad(60)), rt._hand_quat())
@@ -52,7 +52,7 @@ def test_a_turn_in_place_takes_as_long_as_the_turn_speed_asks_and_arrives():
 
 
 def test_release_backs_the_hand_out_along_its_approach_axis():
-    from vdemo.envs import geometry as geo
+    from vdemo import geometry as geo
 
     rt = _runtime()
     pos, _ = rt.robot.site_pose()
@@ -104,8 +104,8 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
 
 
 def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
-    from vdemo.planning import runtime
-    from vdemo.planning.deploy import ScriptedStandIn, run_episode
+    from vdemo.deploy import runtime
+    from vdemo.deploy.episode import ScriptedStandIn, run_episode
 
     built = []
 

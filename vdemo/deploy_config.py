@@ -17,7 +17,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 
 from vdemo.config import ConfigError
 
-OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects (vdemo/envs/objects.py)
+OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects, built in vdemo/deploy/objects.py
 MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
 DEPLOY_TASKS = ("pick_and_place", "clear_and_place")
 POLICIES = ("skills", "scripted")

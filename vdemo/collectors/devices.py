@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from vdemo.collectors.teleop import ControllerState, Operator
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 
 # GLFW key codes, as the MuJoCo viewer's key callback reports them
 KEYS = {

@@ -15,7 +15,7 @@ import numpy as np
 
 from vdemo.collectors.teleop import ControllerState, Operator
 from vdemo.config import OperatorStyle
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 
 DOWN_QUAT = np.array([1.0, 0.0, 0.0, 0.0])

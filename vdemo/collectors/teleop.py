@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.base_task import process_action
 
 

@@ -15,7 +15,7 @@ from dm_control.suite import base
 from dm_env import specs
 from omegaconf import OmegaConf
 
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.observations import Layout
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)

@@ -19,7 +19,7 @@ import torch
 from tensordict import TensorDict
 
 from vdemo import storage
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 
 FORMAT_VERSION = 1
 INFO = "info.json"

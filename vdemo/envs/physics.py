@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 from dm_control.mujoco import Physics
 
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.scene import OBJECT, OBJECT_GEOM, TABLE_GEOM, ZONE
 from vdemo.robots.floating_gripper import FINGER_TRAVEL, NAMES, PAD_CENTER_Z
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from vdemo.planning.deploy import run_episode
+from vdemo.deploy.episode import run_episode
 from vdemo.training.evaluate import t_interval
 
 STAGES = ("pickUp", "move", "place", "release")

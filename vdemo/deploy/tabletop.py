@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from vdemo.envs.objects import ObjectSpec, add_object
-from vdemo.robots.arm import load_robot_spec
+from vdemo.deploy.objects import ObjectSpec, add_object
+from vdemo.deploy.arm import load_robot_spec
 
 TABLE, BOX = "table", "box"
 BOX_INNER = (0.12, 0.12)  # half sizes of the box floor: room for a hand that holds from the side

@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from vdemo.config import GRASP_TYPES
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 from vdemo.envs.base_task import process_action
 from vdemo.envs.observations import LAYOUTS
 

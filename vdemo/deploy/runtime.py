@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from vdemo.envs import geometry as geo
-from vdemo.envs.tabletop import BOX_INNER, box_floor_height
+from vdemo import geometry as geo
+from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
 from vdemo.planning.abstraction import (
     BOX,
     DISPOSAL,
@@ -23,10 +23,10 @@ from vdemo.planning.abstraction import (
     abstract,
     restrict,
 )
-from vdemo.planning.grasp_yaw import clear_grasp_yaw
+from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
-from vdemo.robots.adapter import SkillAdapter, SkillFrame
+from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 
 
 @dataclass

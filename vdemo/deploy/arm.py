@@ -16,7 +16,7 @@ import mink
 import mujoco
 import numpy as np
 
-from vdemo.envs import geometry as geo
+from vdemo import geometry as geo
 
 EE_SITE = "vdemo_ee"
 

@@ -12,13 +12,13 @@ from tensordict.nn import InteractionType, set_interaction_type
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
 from vdemo.config import load_config, repo_path
-from vdemo.envs.objects import sample_object
-from vdemo.envs.tabletop import build_tabletop
+from vdemo.deploy.objects import sample_object
+from vdemo.deploy.tabletop import build_tabletop
 from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.planning.abstraction import BOX, Grid
 from vdemo.planning.load import load_domain
-from vdemo.planning.runtime import Runtime
-from vdemo.robots.arm import Robot
+from vdemo.deploy.runtime import Runtime
+from vdemo.deploy.arm import Robot
 from vdemo.training.package import load_skill_policy
 
 

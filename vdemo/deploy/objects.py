@@ -16,8 +16,9 @@ from itertools import pairwise
 import mujoco
 import numpy as np
 
+from vdemo.deploy_config import OBJECTS
+
 SEGMENTS = 24
-OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")
 
 
 @dataclass(frozen=True)
