@@ -11,14 +11,16 @@ import sys
 import numpy as np
 from omegaconf import OmegaConf
 
-from vdemo.planning.load import compose_plan_config
+from vdemo.deploy_config import compose_plan_config
+from vdemo.skills.repository import build_domain
 from vdemo.planning.session import setup_from_config
 
 
 def time_case(overrides: list[str], seeds: int) -> tuple[float, float, float]:
     times, steps = [], []
     for seed in range(seeds):
-        setup = setup_from_config(compose_plan_config([*overrides, f"seed={seed}"]))
+        cfg = compose_plan_config([*overrides, f"seed={seed}"])
+        setup = setup_from_config(cfg, build_domain(cfg.domain, cfg.skills)[0])
         result = setup.planner.plan(setup.problem)
         times.append(result.seconds * 1000)
         steps.append(len(result.plan))

@@ -11,7 +11,8 @@ import sys
 
 from vdemo.cli import run_cli
 from vdemo.envs.render import write_video
-from vdemo.deploy.episode import compose_deploy_config, run_episode
+from vdemo.deploy.episode import run_episode
+from vdemo.deploy_config import compose_deploy_config
 
 
 def main(argv: list[str]) -> int:

@@ -19,7 +19,7 @@ from pathlib import Path
 from vdemo.config import ConfigError, repo_path
 from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.cli import int_option, parse_options, run_cli
-from vdemo.training.package import load_skill_policy
+from vdemo.skills.policy import load_skill_policy
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",

@@ -17,7 +17,7 @@ import sys
 
 from vdemo.cli import parse_options, run_cli
 from vdemo.config import ConfigError, repo_path
-from vdemo.training.package import package_run
+from vdemo.skills.package import package_run
 
 
 def main(argv: list[str]) -> None:

@@ -7,14 +7,15 @@
 import sys
 
 from vdemo.cli import run_cli
-from vdemo.planning.load import compose_plan_config
+from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.planner import PlanningError
+from vdemo.skills.repository import build_domain
 from vdemo.planning.session import describe_state, setup_from_config
 
 
 def main(argv: list[str]) -> int:
     cfg = compose_plan_config(argv)
-    setup = setup_from_config(cfg)
+    setup = setup_from_config(cfg, build_domain(cfg.domain, cfg.skills)[0])
     print(f"domain {setup.domain.name}, tasks: {', '.join(map(str, setup.problem.tasks))}")
     print("initial state:")
     print(describe_state(setup))

@@ -91,7 +91,8 @@ def test_revolution_mesh_is_closed_and_sized():
 
 
 def test_scripted_stand_in_pick_and_place_on_the_panda():
-    from vdemo.deploy.episode import compose_deploy_config, make_policies, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
+    from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted", "seed=0"])
     policies = make_policies(cfg, 0)
@@ -137,11 +138,8 @@ def Fumble():
 
 
 def test_runtime_detects_a_failed_operator_and_replans():
-    from vdemo.deploy.episode import (
-        ScriptedStandIn,
-        compose_deploy_config,
-        run_episode,
-    )
+    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
                                  "runtime.replan=true", "runtime.max_replans=1", "runtime.pick_steps=20"])
@@ -185,11 +183,8 @@ def test_predefined_moves_start_and_stop_smoothly():
 
 
 def test_pick_up_starts_clear_above_a_tall_object():
-    from vdemo.deploy.episode import (
-        ScriptedStandIn,
-        compose_deploy_config,
-        run_episode,
-    )
+    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=water_bottle", "mode=top", "policy=scripted",
                                  "runtime.pick_steps=1"])
@@ -216,11 +211,8 @@ class Opener:
 
 @pytest.mark.parametrize("hold", [True, False])
 def test_place_holds_the_grip_when_configured(hold):
-    from vdemo.deploy.episode import (
-        ScriptedStandIn,
-        compose_deploy_config,
-        run_episode,
-    )
+    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
                                  f"runtime.place_holds_grip={str(hold).lower()}"])
@@ -245,11 +237,8 @@ def test_pick_and_place_table_reports_task_success_with_replans():
 
 def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     """G can flicker off (one pad touching) while the object is still carried."""
-    from vdemo.deploy.episode import (
-        ScriptedStandIn,
-        compose_deploy_config,
-        run_episode,
-    )
+    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy_config import compose_deploy_config
 
     real = SkillAdapter.grasped
     monkeypatch.setattr(SkillAdapter, "grasped", lambda self: False if self.layout.name == "place" else real(self))

@@ -52,7 +52,7 @@ def test_hand_footprint_comes_from_the_model():
 
 def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
     from vdemo.planning.abstraction import Grid
-    from vdemo.deploy.episode import compose_deploy_config
+    from vdemo.deploy_config import compose_deploy_config
     from vdemo.deploy.runtime import Runtime
 
     world = load_config([]).env.world
@@ -69,10 +69,10 @@ def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
                  {"target": cyl, "bottle": bottle}, (0.5, -0.25), {"pickUp": Fumble()})
     neighbour = [(*(bxy - [0.55, 0.0]), bottle.half_extents[0])]
     assert footprint_clearance(closing, neighbour, *robot.hand_half_extents) < 0
-    rt.op_pickUp("top", "target")
+    rt.run_grasp_skill("pickUp", mode="top", obj="target")
     closing = geo.quat_to_mat(robot.train_frame_quat())[:2, 0]
     assert footprint_clearance(closing, neighbour, *robot.hand_half_extents) > 0
     assert geo.quat_to_mat(robot.train_frame_quat())[2, 2] > 0.98  # still pointing down: only turned about z
     cfg.grasp_yaw = "sideways"
     with pytest.raises(ValueError, match="grasp_yaw"):
-        rt.op_pickUp("top", "target")
+        rt.run_grasp_skill("pickUp", mode="top", obj="target")

@@ -55,8 +55,9 @@ def test_evaluate_checks_its_options_before_any_episode(arg, match):
 
 def test_a_packaging_killed_midway_leaves_the_old_skill(tmp_path, skills_copy):
     from vdemo.config import load_config
-    from vdemo.planning.load import build_domain, compose_plan_config
-    from vdemo.training.package import package_run
+    from vdemo.deploy_config import compose_plan_config
+    from vdemo.skills.repository import build_domain
+    from vdemo.skills.package import package_run
     from vdemo.training.trainer import train
 
     run_dir = tmp_path / "run"

@@ -7,10 +7,11 @@ from conftest import ROOT
 
 from vdemo.planning.abstraction import Grid, Scene, SceneObject, abstract, restrict
 from vdemo.planning.domain import DomainError
-from vdemo.planning.load import build_domain, compose_plan_config, load_domain
+from vdemo.deploy_config import compose_plan_config
+from vdemo.skills.repository import build_domain, load_domain
 from vdemo.planning.planner import NoPlan, Planner, PlanningLimit, Problem
 from vdemo.planning.problems import make_problem
-from vdemo.planning.repository import SkillRepository
+from vdemo.skills.repository import SkillRepository
 
 GRID = Grid()  # authors' 0.04 m grid: 6 rows x 10 columns
 

@@ -6,8 +6,9 @@ from test_grasp_yaw import _scene
 from vdemo.config import load_config
 from vdemo.deploy.objects import sample_object
 from vdemo.planning.abstraction import Grid
-from vdemo.deploy.episode import compose_deploy_config
 from vdemo.deploy.runtime import Runtime
+from vdemo.deploy_config import compose_deploy_config, compose_plan_config
+from vdemo.skills.repository import build_domain
 
 
 def _runtime():
@@ -15,7 +16,9 @@ def _runtime():
     robot, model, data = _scene([("target", cyl, (0.6, 0.15))])
     mujoco.mj_step(model, data, 20)
     cfg = compose_deploy_config(["task=pick_and_place"]).runtime
-    rt = Runtime(cfg, robot, model, data, Grid(cell=0.04, x=(0.4, 0.7), y=(-0.2, 0.2)), {"target": cyl}, (0.5, -0.25), {})
+    repository = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, "skills")[1]
+    rt = Runtime(cfg, robot, model, data, Grid(cell=0.04, x=(0.4, 0.7), y=(-0.2, 0.2)), {"target": cyl}, (0.5, -0.25), {},
+                 repository=repository)
     rt.locations = {"far": (0.45, -0.15)}
     return rt
 
@@ -29,11 +32,11 @@ def _decisions(rt, op):
 
 def test_a_held_object_is_carried_slower_than_an_empty_hand_moves():
     rt = _runtime()
-    ok, empty = _decisions(rt, lambda: rt.op_move("home", "far"))
+    ok, empty = _decisions(rt, lambda: rt.move_to("far"))
     assert ok
     rt = _runtime()
     rt.held = "target"  # bookkeeping only: the carry speed follows what the runtime holds
-    ok, carried = _decisions(rt, lambda: rt.op_move("home", "far"))
+    ok, carried = _decisions(rt, lambda: rt.move_to("far"))
     assert ok
     ratio = rt.cfg.move_speed / rt.cfg.carry_speed
     assert carried > 0.8 * ratio * empty
@@ -61,7 +64,7 @@ def test_release_backs_the_hand_out_along_its_approach_axis():
     approach = -geo.quat_to_mat(rt.robot.train_frame_quat())[:, 2]
     assert abs(approach[2]) < 0.5  # mostly horizontal
     start, _ = rt.robot.site_pose()
-    ok, reason = rt.op_release("target")
+    ok, reason = rt.open_gripper("target")
     moved = rt.robot.site_pose()[0] - start
     assert ok, reason
     assert np.dot(moved, -approach) > 0.9 * rt.cfg.retreat_distance - rt.cfg.reach_tolerance
@@ -73,7 +76,7 @@ def test_release_fails_when_the_object_rises_with_the_hand():
     heights = iter([0.05, 0.05 + 2 * rt.cfg.lift_success])
     real = rt.object_xyz
     rt.object_xyz = lambda name: np.array([*real(name)[:2], next(heights)])
-    ok, reason = rt.op_release("target")
+    ok, reason = rt.open_gripper("target")
     assert not ok and reason == "object rose with the hand"
 
 
@@ -81,11 +84,11 @@ def test_carries_run_with_the_noslip_pass_and_the_skills_without():
     rt = _runtime()
     seen = set()
     rt.on_step = lambda r: seen.add(int(r.model.opt.noslip_iterations))
-    rt.op_move("home", "far")
+    rt.move_to("far")
     assert seen == {0}  # an empty hand: the training physics
     rt.held = "target"
     seen.clear()
-    rt.op_move("home", "far")
+    rt.move_to("far")
     assert seen == {rt.cfg.carry_noslip_iterations} and rt.cfg.carry_noslip_iterations > 0
     assert rt.model.opt.noslip_iterations == 0  # restored for the skill that follows
 

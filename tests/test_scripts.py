@@ -84,7 +84,7 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     from tensordict.nn import InteractionType, set_interaction_type
 
     from vdemo.envs.observations import GRASP_LAYOUT
-    from vdemo.training.package import load_skill_policy
+    from vdemo.skills.policy import load_skill_policy
     from vdemo.training.policy import load_policy
 
     routed, _ = load_skill_policy(skill)

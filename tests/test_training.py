@@ -105,7 +105,7 @@ def test_a_bad_grasp_type_route_is_a_clear_error(tmp_path, routes, error, match)
     import yaml
 
     from conftest import ROOT
-    from vdemo.training.package import load_skill_policy
+    from vdemo.skills.policy import load_skill_policy
 
     skill = tmp_path / "grasp_and_lift"
     shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("top", "*.csv", "*.png", "*.onnx"))

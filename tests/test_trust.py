@@ -117,8 +117,8 @@ def edit(folder, fn):
 
 
 def repository(root):
-    from vdemo.planning.load import build_domain
-    from vdemo.planning.load import compose_plan_config
+    from vdemo.skills.repository import build_domain
+    from vdemo.deploy_config import compose_plan_config
 
     return build_domain(compose_plan_config(["domain=pick_and_place"]).domain, root)[1]
 
@@ -135,8 +135,8 @@ def test_a_callable_outside_the_project_primitives_is_refused_without_import(ski
             repository(skills_copy)
     assert not marker.exists() and "skills.move.payload" not in sys.modules
     # an explicit allow-list admits a user's own primitive, imported only when called
-    from vdemo.planning.repository import SkillRepository
-    from vdemo.planning.load import compose_plan_config
+    from vdemo.skills.repository import SkillRepository
+    from vdemo.deploy_config import compose_plan_config
 
     types = compose_plan_config(["domain=pick_and_place"]).domain.types
     from omegaconf import OmegaConf
@@ -150,7 +150,7 @@ def test_a_callable_outside_the_project_primitives_is_refused_without_import(ski
 @pytest.mark.parametrize("field, value", [("config", "../../../../etc/hostname"), ("policy", "/etc/passwd")])
 def test_an_artifact_path_leaving_the_skill_folder_is_refused(skills_copy, field, value):
     from vdemo.planning.domain import DomainError
-    from vdemo.training.package import load_skill_policy
+    from vdemo.skills.policy import load_skill_policy
 
     edit(skills_copy / "place", lambda impl: impl["artifacts"].update({field: value}))
     with pytest.raises(DomainError, match=f"implementation.artifacts.{field}"):
@@ -161,7 +161,7 @@ def test_an_artifact_path_leaving_the_skill_folder_is_refused(skills_copy, field
 
 def test_a_grasp_type_folder_leaving_the_skill_is_refused(skills_copy):
     from vdemo.planning.domain import DomainError
-    from vdemo.training.package import load_skill_policy
+    from vdemo.skills.policy import load_skill_policy
 
     edit(skills_copy / "grasp_and_lift", lambda impl: impl.update(by_grasp_type={"top": "../place"}))
     with pytest.raises(DomainError, match="by_grasp_type.top"):
@@ -170,7 +170,7 @@ def test_a_grasp_type_folder_leaving_the_skill_is_refused(skills_copy):
 
 @pytest.mark.parametrize("name", ["policy.pt", "normalizer.pt"])
 def test_a_corrupt_weights_file_names_the_file_and_the_skill(skills_copy, name):
-    from vdemo.training.package import load_skill_policy
+    from vdemo.skills.policy import load_skill_policy
 
     path = skills_copy / "place" / name
     path.write_bytes(path.read_bytes()[:200])

@@ -15,7 +15,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from vdemo.config import ConfigError
+from vdemo.config import ConfigError, compose
 
 OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects, built in vdemo/deploy/objects.py
 MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
@@ -226,3 +226,15 @@ def validate_plan(cfg: DictConfig) -> None:
     _at_least(cfg, 1, "problem.grid.corridor_width", "planner.max_depth", "planner.max_expansions")
     if cfg.problem.grid.corridor is not None:
         _at_least(cfg, 1, "problem.grid.corridor")
+
+
+def compose_plan_config(overrides: list[str] | None = None) -> DictConfig:
+    cfg = compose("plan", overrides)
+    validate_plan(cfg)
+    return cfg
+
+
+def compose_deploy_config(overrides: list[str] | None = None) -> DictConfig:
+    cfg = compose("deploy", overrides)
+    validate_deploy(cfg)
+    return cfg

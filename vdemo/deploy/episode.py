@@ -5,21 +5,18 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
-import torch
-from tensordict import TensorDict
-from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
-from vdemo.config import load_config, repo_path
-from vdemo.deploy.objects import sample_object
-from vdemo.deploy.tabletop import build_tabletop
-from vdemo.objectives.action_scaling import move_affine, policy_to_env
-from vdemo.planning.abstraction import BOX, Grid
-from vdemo.planning.load import load_domain
-from vdemo.deploy.runtime import Runtime
+from vdemo.config import load_config
 from vdemo.deploy.arm import Robot
-from vdemo.training.package import load_skill_policy
+from vdemo.deploy.objects import sample_object
+from vdemo.deploy.runtime import Runtime
+from vdemo.deploy.tabletop import build_tabletop
+from vdemo.deploy_config import compose_plan_config
+from vdemo.planning.abstraction import BOX, Grid
+from vdemo.skills.policy import SkillController
+from vdemo.skills.repository import build_domain
 
 
 class ScriptedStandIn:
@@ -36,31 +33,25 @@ class ScriptedStandIn:
         return controller_to_action(self.op(observation, target_pose), target_pose, self.max_t, self.max_r)
 
 
-class LearnedSkill:
-    """A trained skill's deterministic policy, acting through the training action scaling."""
-
-    def __init__(self, skill_dir):
-        self.actor, self.cfg = load_skill_policy(skill_dir)
-        self.scale, self.offset = move_affine(self.cfg.env.action.max_translation, self.cfg.env.action.max_rotation_deg)
-
-    def reset(self, observation, target_pose):
-        pass
-
-    def __call__(self, observation, target_pose):  # once per decision: no imports in here
-        td = TensorDict({"observation": torch.as_tensor(observation).float()}, [])
-        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
-            td = self.actor(td)
-        move = policy_to_env(td["action", "move"], self.scale, self.offset)
-        return torch.cat([move, td["action", "grip"]]).numpy()
+STAND_IN_TASKS = {"grasp": "grasp", "place": "place"}  # observation layout -> the scripted operator's task
 
 
-def make_policies(dcfg, seed: int) -> dict:
-    if dcfg.policy == "scripted":
-        return {"pickUp": ScriptedStandIn("grasp", dcfg, seed), "place": ScriptedStandIn("place", dcfg, seed)}
-    if dcfg.policy != "skills":
-        raise ValueError(f"policy={dcfg.policy!r}: choose 'skills' or 'scripted'")
-    root = repo_path(dcfg.skills)
-    return {"pickUp": LearnedSkill(root / "grasp_and_lift"), "place": LearnedSkill(root / "place")}
+def make_policies(dcfg, seed: int, repository=None) -> dict:
+    """A controller for every learned skill of the repository (``dcfg.skills``): its trained
+    policy, or with ``policy=scripted`` the scripted operator of its observation layout."""
+    if repository is None:
+        repository = build_domain(compose_plan_config([f"domain={dcfg.task.name}"]).domain, dcfg.skills)[1]
+    policies = {}
+    for name, skill in repository.skills.items():
+        if skill.kind != "learned":
+            continue
+        if dcfg.policy == "scripted":
+            policies[name] = ScriptedStandIn(STAND_IN_TASKS[skill.observation_layout], dcfg, seed)
+        elif dcfg.policy == "skills":
+            policies[name] = SkillController(skill.folder)
+        else:
+            raise ValueError(f"policy={dcfg.policy!r}: choose 'skills' or 'scripted'")
+    return policies
 
 
 def sample_layout(dcfg, rng):
@@ -96,9 +87,10 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     robot = Robot(rcfg, model, data, spec)
     robot.reset_home()
     mujoco.mj_step(model, data, 50)
-    domain = load_domain(dcfg.task.name, dcfg.skills)
+    domain, repository = build_domain(compose_plan_config([f"domain={dcfg.task.name}"]).domain, dcfg.skills)
     runtime = Runtime(dcfg.runtime, robot, model, data, grid, {n: s for n, (s, _) in layout.items()}, box_xy,
-                      policies or make_policies(dcfg, int(dcfg.seed)), on_step=on_step)
+                      policies or make_policies(dcfg, int(dcfg.seed), repository), on_step=on_step,
+                      repository=repository)
     runtime.robot_at = "home"
     if dcfg.task.name == "pick_and_place":
         tasks = [("pick_and_place", "target", str(dcfg.mode), BOX)]
@@ -115,13 +107,3 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     return {"plan": result.plan, "outcomes": result.outcomes, "success": bool(result.success and in_box),
             "failed_operator": result.failed_operator, "replans": result.replans,
             "obstacles": len(obstacles), "obstacles_cleared": cleared, "runtime": runtime}
-
-
-def compose_deploy_config(overrides: list[str]):
-    from vdemo.config import compose
-
-    from vdemo.deploy_config import validate_deploy
-
-    cfg = compose("deploy", overrides)
-    validate_deploy(cfg)
-    return cfg

@@ -1,6 +1,10 @@
-"""Execute an HTN plan on a simulated arm: learned skills through the adapter, predefined
-ones as IK motions and gripper commands; after every operator, read the symbolic state from
-the live scene, check the operator's effects, and replan on a mismatch when allowed.
+"""Execute an HTN plan on a simulated arm. Every operator runs through the skill repository:
+a learned skill through its policy (by its observation layout: the adapter builds what the
+skill observed in training), a primitive through its callable (which calls ``move_to`` or
+``open_gripper`` here), a symbolic operator of the domain file as bookkeeping; an operator
+that none of these can run is an ``ExecutionError``, never a silent success. After every
+operator, read the symbolic state from the live scene, check the operator's effects, and
+replan on a mismatch when allowed.
 """
 
 from __future__ import annotations
@@ -29,6 +33,10 @@ from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 
 
+class ExecutionError(RuntimeError):
+    """A plan step names an operator that the runtime cannot run."""
+
+
 @dataclass
 class OperatorOutcome:
     step: str
@@ -49,11 +57,13 @@ class EpisodeResult:
 
 class Runtime:
     def __init__(self, dcfg, robot, model, data, grid: Grid, objects: dict, box_xy, policies: dict,
-                 on_step=None):
-        """``objects``: name -> ObjectSpec; ``policies``: operator -> callable(observation,
-        target_pose) -> env action (8), with a ``reset(observation, target_pose)``."""
+                 on_step=None, repository=None):
+        """``objects``: name -> ObjectSpec; ``policies``: learned operator -> callable(observation,
+        target_pose) -> env action (8), with a ``reset(observation, target_pose)``;
+        ``repository``: the ``SkillRepository`` whose operators the plans use."""
         self.cfg, self.robot, self.model, self.data = dcfg, robot, model, data
         self.grid, self.objects, self.box_xy, self.policies = grid, objects, tuple(box_xy), policies
+        self.repository, self.domain = repository, None
         self.robot_at = "home"
         self.held: str | None = None
         self.on_step = on_step
@@ -137,17 +147,37 @@ class Runtime:
             if counter is not None:
                 counter(rt)
 
+        run = self.runner(name)
         self.on_step = count
         try:
-            ok, reason = getattr(self, f"op_{name}", self.op_bookkeeping)(*args)
+            result = run(*args)
         finally:
             self.on_step = counter
+        ok, reason = result if isinstance(result, tuple) else (bool(result), "")
         return OperatorOutcome(format_atom(step), ok, decisions[0], time.perf_counter() - t0, reason)
 
-    def op_bookkeeping(self, *args):
-        return True, "symbolic"
+    def runner(self, name: str):
+        """How operator ``name`` runs (see the module docstring); ``ExecutionError`` if it cannot."""
+        skill = self.repository.skills.get(name) if self.repository is not None else None
+        if skill is None:
+            if self.domain is not None and name in self.domain.symbolic:
+                return lambda *args: (True, "symbolic")
+            where = self.repository.root if self.repository is not None else "no repository"
+            raise ExecutionError(f"operator {name}: no skill in {where} and not a symbolic operator of the domain")
+        if skill.kind == "primitive":
+            fn = skill.resolve_callable()
+            return lambda *args: fn(self, *args)
+        run = LEARNED_RUNNERS.get(skill.observation_layout)
+        if not skill.trained or run is None or name not in self.policies:
+            why = ("is not trained" if not skill.trained else
+                   f"has observation layout {skill.observation_layout!r}, which no runner builds" if run is None else
+                   "has no policy loaded")
+            raise ExecutionError(f"operator {name}: the learned skill in {skill.folder} {why}")
+        params = [v.lstrip("?") for v, _ in skill.operator.parameters]
+        return lambda *args: getattr(self, run)(name, **dict(zip(params, args)))
 
-    def op_move(self, loc1: str, loc2: str):
+    def move_to(self, loc2: str):
+        """The ``move`` primitive: to ``loc2``'s approach pose (lifting first when holding)."""
         # MuJoCo's soft friction lets a held object creep along the pads under its weight (a
         # top-held bottle slid 2 mm/s and fell during the carry); carries run with the noslip
         # post-pass, which removes that creep. The skills keep the physics they were trained
@@ -182,6 +212,7 @@ class Runtime:
         return SkillFrame(0.5 * (ee[:2] + np.asarray(target_xy)), yaw)
 
     def _run_policy(self, op: str, adapter: SkillAdapter, done, max_steps: int, hold_grip: bool = False):
+        """Run operator ``op``'s policy until ``done`` decides or ``max_steps`` decisions pass."""
         policy = self.policies[op]
         policy.reset(adapter.observation(), adapter.target_pose())
         for _ in range(max_steps):
@@ -196,7 +227,9 @@ class Runtime:
                 return status
         return False, "step limit"
 
-    def op_pickUp(self, mode: str, obj: str):
+    def run_grasp_skill(self, op: str, *, mode: str, obj: str, **_):
+        """A learned skill of the grasp layout (``pickUp(mode, obj)``): grasp ``obj`` the
+        ``mode`` way and lift it."""
         spec = self.objects[obj]
         z0 = self.object_xyz(obj)[2]
         # as in training, the hand starts clear above the object's top (spawn >= 0.15 m over
@@ -230,7 +263,7 @@ class Runtime:
                 return False, "closed on nothing"
             return None
 
-        ok, reason = self._run_policy("pickUp", adapter, done, self.cfg.pick_steps)
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.pick_steps)
         if ok:
             self.held = obj
         return ok, reason
@@ -253,7 +286,9 @@ class Runtime:
         yaw = clear_grasp_yaw(closing, neighbours, *self.robot.hand_half_extents)
         return geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), q)
 
-    def op_place(self, obj: str, loc1: str, loc2: str):
+    def run_place_skill(self, op: str, *, obj: str, loc2: str, **_):
+        """A learned skill of the place layout (``place(obj, loc1, loc2)``): set the held
+        ``obj`` down upright at ``loc2``."""
         spec = self.objects[obj]
         zone = np.array([*self.locations[loc2], box_floor_height()])
         # place runs at place_speed_scale of the training step limits (M_P, M_theta): a glass
@@ -290,7 +325,7 @@ class Runtime:
 
         # in training any opening during place ends the episode as a failure, so the place
         # skill's grip output carries no task information; the plan's release opens the hand
-        ok, reason = self._run_policy("place", adapter, done, self.cfg.place_steps, hold_grip=self.cfg.place_holds_grip)
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.place_steps, hold_grip=self.cfg.place_holds_grip)
         self.robot_at = loc2 if ok else self.robot_at
         if reason == "dropped":  # out of the hand: a replan reads where it lies
             self.held = None
@@ -307,9 +342,9 @@ class Runtime:
         room = np.asarray(BOX_INNER) - max(self.objects[obj].half_extents[:2])
         return bool(np.all(np.abs(self.object_xyz(obj)[:2] - np.asarray(self.box_xy)) <= room))
 
-    def op_release(self, obj: str):
-        """Open, then back the hand out along its approach axis (straight up for a top grasp):
-        lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
+    def open_gripper(self, obj: str):
+        """The ``release`` primitive: open, then back the hand out along its approach axis
+        (straight up for a top grasp): lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
         the object rose with the hand."""
         self.robot.command_gripper(False)
         for _ in range(self.cfg.release_decisions):
@@ -344,6 +379,7 @@ class Runtime:
         return missing
 
     def execute(self, domain, tasks: list, planner: Planner | None = None) -> EpisodeResult:
+        self.domain = domain
         planner = planner or Planner(domain)
         retries = self.cfg.max_replans if self.cfg.replan else 0
         result = None
@@ -375,6 +411,9 @@ class Runtime:
                 result.failed_operator = ""
                 break
         return result
+
+
+LEARNED_RUNNERS = {"grasp": "run_grasp_skill", "place": "run_place_skill"}  # observation layout -> runner
 
 
 def _rotation_deg(q0, q1) -> float:

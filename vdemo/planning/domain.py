@@ -70,6 +70,7 @@ class Domain:
     operators: dict[str, Operator] = field(default_factory=dict)
     methods: list[Method] = field(default_factory=list)
     source: str = ""
+    symbolic: frozenset = frozenset()  # operators of the domain file: bookkeeping, no motion
 
     def is_subtype(self, t: str, parent: str) -> bool:
         while t is not None:
@@ -187,6 +188,7 @@ def parse_domain(data: dict, source: str, operators: list[Operator] = ()) -> Dom
         if op.name in tasks:
             raise DomainError(op.source, f"operators.{op.name}", "name is also a compound task")
         domain.operators[op.name] = op
+    domain.symbolic = frozenset(data.get("operators") or {})
     domain.methods = [parse_method(n, s, source, types) for n, s in (data.get("methods") or {}).items()]
     validate_domain(domain)
     return domain

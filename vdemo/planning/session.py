@@ -1,5 +1,5 @@
-"""From a plan config (``conf/plan.yaml``) to a planned problem: what ``plan.py`` and the
-planning benchmark share."""
+"""From a plan config (``conf/plan.yaml``) and its domain to a planning problem: what
+``plan.py`` and the planning benchmark share."""
 
 from __future__ import annotations
 
@@ -9,7 +9,6 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from vdemo.planning.abstraction import Abstraction, Grid
-from vdemo.planning.load import build_domain
 from vdemo.planning.planner import Planner, Problem
 from vdemo.planning.problems import (
     clear_and_place_scene,
@@ -32,8 +31,8 @@ def grid_from(cfg) -> Grid:
                 corridor_width=g["corridor_width"])
 
 
-def setup_from_config(cfg) -> PlanningSetup:
-    domain, _ = build_domain(cfg.domain, cfg.skills)
+def setup_from_config(cfg, domain) -> PlanningSetup:
+    """``domain``: the config's domain with the repository's operators (``build_domain``)."""
     grid = grid_from(cfg)
     rng = np.random.default_rng(cfg.seed)
     if domain.name == "clear_and_place":

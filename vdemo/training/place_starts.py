@@ -30,7 +30,7 @@ def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_ep
 def load_grasp_policy(spec: str):
     """(actor, its path) from a checkpoint, ``latest:<task>/<stage>`` or a packaged skill folder."""
     if not spec.startswith("latest:") and repo_path(spec).is_dir():  # e.g. skills/grasp_and_lift
-        from vdemo.training.package import load_skill_policy
+        from vdemo.skills.policy import load_skill_policy
 
         return load_skill_policy(repo_path(spec))[0], repo_path(spec)
     source = ckpt.resolve(spec)

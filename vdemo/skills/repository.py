@@ -1,5 +1,8 @@
 """Skill repository: one folder per skill with a ``skill.yaml`` spec beside its artifacts.
 
+This package owns a skill: its spec and artifacts (here, no torch), its policy
+(``vdemo.skills.policy``) and its packaging from training runs (``vdemo.skills.package``).
+
 A spec holds the operator (typed parameters, preconditions, prec_op, add/delete effects)
 and its implementation: a predefined primitive (``callable: module:function``) or a learned
 policy (observation layout, artifacts: weights, normaliser, training config, metrics). Adding
@@ -21,12 +24,17 @@ from pathlib import Path
 
 import yaml
 
+from omegaconf import OmegaConf
+
+from vdemo.config import CONF_DIR, repo_path
 from vdemo.envs.observations import LAYOUTS
 from vdemo.planning import primitives
-from vdemo.planning.domain import DomainError, Operator, parse_domain, parse_operator
+from vdemo.planning.domain import Domain, DomainError, Operator, parse_domain, parse_operator
 
 SPEC = "skill.yaml"
-LEARNED_ARTIFACTS = ("policy", "normalizer", "config", "metrics")
+# a learned skill's files, by role; packaging writes them under these names
+ARTIFACTS = {"policy": "policy.pt", "normalizer": "normalizer.pt", "config": "config.yaml", "metrics": "metrics.json"}
+LEARNED_ARTIFACTS = tuple(ARTIFACTS)
 PROJECT_CALLABLES = frozenset(f"{primitives.__name__}:{name}" for name in primitives.PRIMITIVES)
 _CALLABLE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
 
@@ -141,3 +149,17 @@ class SkillRepository:
 
     def build_domain(self, domain_data: dict, source: str):
         return parse_domain(domain_data, source, self.operators())
+
+
+def build_domain(domain_cfg, skills_dir) -> tuple[Domain, SkillRepository]:
+    """A domain from its config (``conf/domain``) plus the repository's operators."""
+    data = OmegaConf.to_container(domain_cfg, resolve=True)
+    source = str(CONF_DIR / "domain" / f"{data.get('name', 'domain')}.yaml")
+    repo = SkillRepository(repo_path(skills_dir), data.get("types") or {})
+    return repo.build_domain(data, source), repo
+
+
+def load_domain(name: str, skills_dir: str = "skills") -> Domain:
+    from vdemo.deploy_config import compose_plan_config
+
+    return build_domain(compose_plan_config([f"domain={name}"]).domain, skills_dir)[0]

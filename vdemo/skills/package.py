@@ -1,8 +1,7 @@
-"""Turn a finished run into a skill folder (weights, normaliser, config, curves, spec).
+"""Turn finished training runs into a skill folder (weights, normaliser, config, curves, spec).
 
 Packaging writes into a hidden copy of the skill folder and swaps it into place when every
 file is written, so a killed packaging leaves the old skill served, never half a new one.
-Loading reads weights with ``weights_only=True`` and keeps every artifact inside its folder.
 """
 
 from __future__ import annotations
@@ -16,13 +15,8 @@ import yaml
 from omegaconf import OmegaConf
 
 from vdemo import storage
-from vdemo.config import GRASP_TYPES, config_from_dict
-from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
-from vdemo.objectives.routing import GraspTypeRouter
-from vdemo.planning.repository import SPEC, artifact_path
-from vdemo.training import checkpoint as ckpt
-
-ARTIFACTS = {"policy": "policy.pt", "normalizer": "normalizer.pt", "config": "config.yaml", "metrics": "metrics.json"}
+from vdemo.config import GRASP_TYPES
+from vdemo.skills.repository import ARTIFACTS, SPEC
 
 
 def stage_summary(run_dirs: list[Path], frames: list) -> dict:
@@ -75,7 +69,7 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
         if not spec["implementation"].get("trained"):
             raise ValueError(f"{skill_dir}: package the skill's own weights before a grasp type's")
         out = out / grasp_type
-    final = ckpt.load(Path(weights) if weights is not None else Path(run_dirs[-1]) / "final.pt")
+    final = storage.load_torch(Path(weights) if weights is not None else Path(run_dirs[-1]) / "final.pt", "checkpoint")
     agent = final["agent"]
     out.mkdir(parents=True, exist_ok=True)
     torch.save({"obs_size": agent["obs_size"], "policy": agent["policy"],
@@ -97,49 +91,3 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
         spec["implementation"].setdefault("by_grasp_type", {})[grasp_type] = grasp_type
     spec_path.write_text(yaml.safe_dump(spec, sort_keys=False))
     return out
-
-
-def _load_net(skill_dir: Path, folder: Path, artifacts: dict):
-    src = str(skill_dir / SPEC)
-    files = {k: artifact_path(folder, artifacts.get(k), src, f"implementation.artifacts.{k}") for k in ("policy", "normalizer")}
-    saved = storage.load_torch(files["policy"], f"skill {skill_dir.name}: policy")
-    norm_state = storage.load_torch(files["normalizer"], f"skill {skill_dir.name}: normalizer")
-    try:
-        norm = RunningNorm(saved["obs_size"])
-        net = PolicyNet(norm, saved["obs_size"], saved["hidden"])
-        net.load_state_dict(saved["policy"])  # the norm is a submodule: its statistics come next
-        norm.load_state_dict(norm_state)
-    except (KeyError, TypeError, RuntimeError) as err:
-        raise storage.StorageError(f"skill {skill_dir.name}: {files['policy']} or {files['normalizer']} does not hold "
-                                   f"the weights this skill's spec describes ({type(err).__name__}: {err})") from None
-    return net
-
-
-def load_skill_policy(skill_dir: Path):
-    """(actor, training config) from a packaged skill folder. A spec's
-    ``implementation.by_grasp_type`` ({grasp type: sub-folder}) gives those grasp types
-    their own weights (``GraspTypeRouter``); the folder's own weights act for the others."""
-    skill_dir = Path(skill_dir)
-    spec = yaml.safe_load((skill_dir / SPEC).read_text())
-    impl = spec["implementation"]
-    if not impl.get("trained"):
-        raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
-    artifacts = impl.get("artifacts") or {}
-    src = str(skill_dir / SPEC)
-    cfg = config_from_dict(yaml.safe_load(artifact_path(skill_dir, artifacts.get("config"), src,
-                                                        "implementation.artifacts.config").read_text()))
-    routes = impl.get("by_grasp_type") or {}
-    if not routes:
-        actor = actor_for(_load_net(skill_dir, skill_dir, artifacts))
-    else:
-        if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
-            raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
-        folders = {t: artifact_path(skill_dir, sub, src, f"implementation.by_grasp_type.{t}") for t, sub in routes.items()}
-        for t, sub in folders.items():
-            if not (sub / artifacts["policy"]).is_file():
-                raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {sub}, which has no {artifacts['policy']}")
-        own = _load_net(skill_dir, skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
-        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts) if t in routes else own
-                                           for t in GRASP_TYPES}))
-    actor.eval()
-    return actor, cfg

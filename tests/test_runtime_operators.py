@@ -1,0 +1,81 @@
+"""The runtime runs every operator through the skill repository and refuses what it cannot
+run (issue 15): no operator is a silent success."""
+
+import shutil
+
+import pytest
+import yaml
+from omegaconf import OmegaConf
+
+from conftest import ROOT
+from vdemo.deploy.runtime import ExecutionError, Runtime
+from vdemo.deploy_config import compose_plan_config
+from vdemo.skills.repository import SkillRepository, build_domain
+
+CALLS = []
+
+
+def recorded_move(runtime, loc1, loc2):
+    """A user's own primitive (allow-listed): what the runtime passes it."""
+    CALLS.append((runtime, loc1, loc2))
+    return True, "recorded"
+
+
+@pytest.fixture
+def skills_copy(tmp_path):
+    dest = tmp_path / "skills"
+    shutil.copytree(ROOT / "skills", dest, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx", "grasp_states"))
+    return dest
+
+
+def runtime(domain, repository, policies=None):
+    rt = Runtime(None, None, None, None, None, {}, (0.0, 0.0), policies or {}, repository=repository)
+    rt.domain = domain
+    return rt
+
+
+def test_a_primitive_runs_through_its_callable(skills_copy):
+    spec = yaml.safe_load((skills_copy / "move" / "skill.yaml").read_text())
+    spec["implementation"]["callable"] = "test_runtime_operators:recorded_move"
+    (skills_copy / "move" / "skill.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
+    domain_cfg = compose_plan_config(["domain=pick_and_place"]).domain
+    types = OmegaConf.to_container(domain_cfg.types)
+    repo = SkillRepository(skills_copy, types, allowed_callables=["test_runtime_operators:recorded_move"])
+    rt = runtime(None, repo)
+    CALLS.clear()
+    outcome = rt.run_operator(("move", "home", "box"))
+    assert outcome.success and outcome.reason == "recorded" and CALLS == [(rt, "home", "box")]
+
+
+def test_an_operator_without_a_skill_or_symbolic_definition_is_an_error(skills_copy):
+    domain, repo = build_domain(compose_plan_config(["domain=clear_and_place"]).domain, skills_copy)
+    rt = runtime(domain, repo)
+    assert rt.run_operator(("unblock_last_left", "bottle", "cyl0")).reason == "symbolic"  # the domain file's bookkeeping
+    with pytest.raises(ExecutionError, match="operator teleport: no skill"):
+        rt.run_operator(("teleport", "home"))
+    with pytest.raises(ExecutionError, match="operator pickUp: .* has no policy loaded"):
+        rt.run_operator(("pickUp", "top", "bottle"))
+    with pytest.raises(ExecutionError, match="no skill in no repository"):
+        runtime(domain, None).run_operator(("move", "home", "box"))
+
+
+def test_an_untrained_learned_skill_is_an_error(skills_copy):
+    spec = yaml.safe_load((skills_copy / "place" / "skill.yaml").read_text())
+    spec["implementation"]["trained"] = False
+    (skills_copy / "place" / "skill.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
+    domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
+    with pytest.raises(ExecutionError, match="place: the learned skill .* is not trained"):
+        runtime(domain, repo, {"place": object()}).run_operator(("place", "target", "home", "box"))
+
+
+def test_policies_come_from_the_repository_whatever_the_folder_names(skills_copy):
+    from vdemo.deploy.episode import ScriptedStandIn, make_policies
+    from vdemo.deploy_config import compose_deploy_config
+    from vdemo.skills.policy import SkillController
+
+    shutil.move(skills_copy / "grasp_and_lift", skills_copy / "my_grasp")
+    cfg = compose_deploy_config(["task=pick_and_place", f"skills={skills_copy}"])
+    policies = make_policies(cfg, 0)
+    assert set(policies) == {"pickUp", "place"} and all(isinstance(p, SkillController) for p in policies.values())
+    cfg.policy = "scripted"
+    assert all(isinstance(p, ScriptedStandIn) for p in make_policies(cfg, 0).values())

@@ -1,0 +1,84 @@
+"""A packaged skill's policy: its weights (read with ``weights_only=True``, every artifact
+inside the skill folder), per-grasp-type routing, and the deterministic controller that
+deployment calls once per decision."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+import yaml
+from tensordict import TensorDict
+from tensordict.nn import InteractionType, set_interaction_type
+
+from vdemo import storage
+from vdemo.config import GRASP_TYPES, config_from_dict
+from vdemo.objectives.action_scaling import move_affine, policy_to_env
+from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
+from vdemo.objectives.routing import GraspTypeRouter
+from vdemo.skills.repository import SPEC, artifact_path
+
+
+def _load_net(skill_dir: Path, folder: Path, artifacts: dict):
+    src = str(skill_dir / SPEC)
+    files = {k: artifact_path(folder, artifacts.get(k), src, f"implementation.artifacts.{k}") for k in ("policy", "normalizer")}
+    saved = storage.load_torch(files["policy"], f"skill {skill_dir.name}: policy")
+    norm_state = storage.load_torch(files["normalizer"], f"skill {skill_dir.name}: normalizer")
+    try:
+        norm = RunningNorm(saved["obs_size"])
+        net = PolicyNet(norm, saved["obs_size"], saved["hidden"])
+        net.load_state_dict(saved["policy"])  # the norm is a submodule: its statistics come next
+        norm.load_state_dict(norm_state)
+    except (KeyError, TypeError, RuntimeError) as err:
+        raise storage.StorageError(f"skill {skill_dir.name}: {files['policy']} or {files['normalizer']} does not hold "
+                                   f"the weights this skill's spec describes ({type(err).__name__}: {err})") from None
+    return net
+
+
+def load_skill_policy(skill_dir: Path):
+    """(actor, training config) from a packaged skill folder. A spec's
+    ``implementation.by_grasp_type`` ({grasp type: sub-folder}) gives those grasp types
+    their own weights (``GraspTypeRouter``); the folder's own weights act for the others."""
+    skill_dir = Path(skill_dir)
+    spec = yaml.safe_load((skill_dir / SPEC).read_text())
+    impl = spec["implementation"]
+    if not impl.get("trained"):
+        raise ValueError(f"skill {skill_dir} has no trained policy yet (implementation.trained: false)")
+    artifacts = impl.get("artifacts") or {}
+    src = str(skill_dir / SPEC)
+    cfg = config_from_dict(yaml.safe_load(artifact_path(skill_dir, artifacts.get("config"), src,
+                                                        "implementation.artifacts.config").read_text()))
+    routes = impl.get("by_grasp_type") or {}
+    if not routes:
+        actor = actor_for(_load_net(skill_dir, skill_dir, artifacts))
+    else:
+        if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
+            raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
+        folders = {t: artifact_path(skill_dir, sub, src, f"implementation.by_grasp_type.{t}") for t, sub in routes.items()}
+        for t, sub in folders.items():
+            if not (sub / artifacts["policy"]).is_file():
+                raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {sub}, which has no {artifacts['policy']}")
+        own = _load_net(skill_dir, skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
+        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts) if t in routes else own
+                                           for t in GRASP_TYPES}))
+    actor.eval()
+    return actor, cfg
+
+
+class SkillController:
+    """A trained skill's deterministic policy, acting through its training action scaling:
+    observation (and target pose, unused) -> env action (dP, dq, C)."""
+
+    def __init__(self, skill_dir):
+        self.actor, self.cfg = load_skill_policy(skill_dir)
+        self.scale, self.offset = move_affine(self.cfg.env.action.max_translation, self.cfg.env.action.max_rotation_deg)
+
+    def reset(self, observation, target_pose):
+        pass
+
+    def __call__(self, observation, target_pose):  # once per decision: no imports in here
+        td = TensorDict({"observation": torch.as_tensor(observation).float()}, [])
+        with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+            td = self.actor(td)
+        move = policy_to_env(td["action", "move"], self.scale, self.offset)
+        return torch.cat([move, td["action", "grip"]]).numpy()
