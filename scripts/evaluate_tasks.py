@@ -19,8 +19,7 @@ from omegaconf import DictConfig
 from tqdm import tqdm
 
 from vdemo.cli import is_user_error
-from vdemo.config import register_configs
-from vdemo.deploy_config import validate_evaluate_tasks
+from vdemo.deploy_config import register_deploy_configs, validate_evaluate_tasks
 from vdemo.deploy import evaluation as ev
 
 
@@ -58,5 +57,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    register_configs()
+    register_deploy_configs()
     main()

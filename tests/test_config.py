@@ -95,7 +95,7 @@ def test_task_phases_are_checked_too():
     ("evaluate_tasks", "seeds=0", "seeds"),
 ])
 def test_deployment_values_that_cannot_work_name_their_key(name, override, key):
-    from vdemo.config import compose
+    from vdemo.deploy_config import compose_deploy_family as compose
     from vdemo.deploy_config import validate_deploy, validate_evaluate_tasks, validate_plan
 
     check = {"deploy": validate_deploy, "plan": validate_plan, "evaluate_tasks": validate_evaluate_tasks}[name]

@@ -270,9 +270,6 @@ def register_configs() -> None:
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     cs.store(group="preset", name="preset_schema", node=PresetConfig)
-    from vdemo.deploy_config import register_deploy_configs  # it imports ConfigError from here
-
-    register_deploy_configs()
 
 
 def compose(config_name: str, overrides: list[str] | None = None) -> DictConfig:

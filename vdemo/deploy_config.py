@@ -228,13 +228,19 @@ def validate_plan(cfg: DictConfig) -> None:
         _at_least(cfg, 1, "problem.grid.corridor")
 
 
+def compose_deploy_family(name: str, overrides: list[str] | None = None) -> DictConfig:
+    """``conf/<name>.yaml`` (plan, deploy or evaluate_tasks) composed under its schema."""
+    register_deploy_configs()
+    return compose(name, overrides)
+
+
 def compose_plan_config(overrides: list[str] | None = None) -> DictConfig:
-    cfg = compose("plan", overrides)
+    cfg = compose_deploy_family("plan", overrides)
     validate_plan(cfg)
     return cfg
 
 
 def compose_deploy_config(overrides: list[str] | None = None) -> DictConfig:
-    cfg = compose("deploy", overrides)
+    cfg = compose_deploy_family("deploy", overrides)
     validate_deploy(cfg)
     return cfg
