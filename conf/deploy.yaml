@@ -29,7 +29,7 @@ runtime:
   approach_height: 0.2        # pre-grasp hover above the table (training spawn: 0.15-0.38)
   approach_clearance: 0.08    # pickUp starts at least this far above the object's top
   carry_height: 0.25
-  lift_height: 0.2            # FACTS: lift 0.2 m before carrying
+  lift_height: 0.2            # docs/paper.md: lift 0.2 m before carrying
   lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
   pick_steps: 400
   side_descend_tilt_deg: 45.0 # side pickUp: no descent until the hand has turned this far from down (0: off)
@@ -54,5 +54,5 @@ workspace:
   x: [0.425, 0.651]           # authors' x 0.125-0.351 m, from a workspace origin 0.3 m ahead of the base
   y: [-0.2, 0.2]
   cell: 0.04
-  object_spacing: 0.1         # FACTS: objects 0.1 m apart, 0.15 m from the box
+  object_spacing: 0.1         # docs/paper.md: objects 0.1 m apart, 0.15 m from the box
   box_spacing: 0.15

@@ -4,8 +4,9 @@
 
 Prints raw MuJoCo steps/s of the same scene (one core, C loop), decisions/s for one
 TorchRL env, for a ``ParallelEnv`` batch and for a ``MultiSyncCollector`` (one
-``VdemoVecEnv`` per process, the path training uses) over ``workers`` cores, and as its
-last line the collector's ratio decisions/s x physics steps per decision / (raw x cores).
+``VdemoVecEnv`` per process) over ``workers`` cores, and as its last line the collector's
+ratio decisions/s x physics steps per decision / (raw x cores). Training today steps one
+``VdemoVecEnv`` in its own process with TorchRL's single ``Collector``.
 """
 
 import sys

@@ -12,8 +12,8 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from vdemo.deploy_config import compose_plan_config
-from vdemo.skills.repository import build_domain
 from vdemo.planning.session import setup_from_config
+from vdemo.skills.repository import build_domain
 
 
 def time_case(overrides: list[str], seeds: int) -> tuple[float, float, float]:

@@ -20,8 +20,11 @@ def main(argv=None) -> None:
     policies = {ev.run_policy(run) for run in args.runs}
     if len(policies) != 1:
         raise SystemExit(f"runs with different policies: {sorted(policies)}")
+    stamps = {ev.run_stamp(run) for run in args.runs}
+    if len(stamps) != 1:
+        raise SystemExit(f"runs made with different code or skills: {sorted(stamps)}")
     experiment, df, operators = ev.combine_runs(args.runs)
-    print(ev.write_tables(experiment, df, operators, args.out, policies.pop()))
+    print(ev.write_tables(experiment, df, operators, args.out, policies.pop(), stamp=stamps.pop()))
     print(f"wrote {args.out}/results.csv, operators.csv, table.md, chart.png ({len(df)} episodes)")
 
 

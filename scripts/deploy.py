@@ -10,9 +10,9 @@ scripted virtual operator as a stand-in for them.
 import sys
 
 from vdemo.cli import run_cli
-from vdemo.envs.render import write_video
 from vdemo.deploy.episode import run_episode
 from vdemo.deploy_config import compose_deploy_config
+from vdemo.envs.render import write_video
 
 
 def main(argv: list[str]) -> int:

@@ -15,11 +15,10 @@ import sys
 import time
 from pathlib import Path
 
-
-from vdemo.config import ConfigError, repo_path
-from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.cli import int_option, parse_options, run_cli
+from vdemo.config import ConfigError, repo_path
 from vdemo.skills.policy import load_skill_policy
+from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",

@@ -19,8 +19,8 @@ from omegaconf import DictConfig
 from tqdm import tqdm
 
 from vdemo.cli import is_user_error
-from vdemo.deploy_config import register_deploy_configs, validate_evaluate_tasks
 from vdemo.deploy import evaluation as ev
+from vdemo.deploy_config import register_deploy_configs, validate_evaluate_tasks
 
 
 @hydra.main(config_path="../conf", config_name="evaluate_tasks", version_base="1.3")
@@ -50,7 +50,7 @@ def main(cfg: DictConfig) -> None:
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
-    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy)
+    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=ev.stamp(cfg.skills))
     partial.unlink(missing_ok=True)
     print(table)
     print(f"wrote {out}/results.csv, operators.csv, table.md, chart.png")

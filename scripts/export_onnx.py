@@ -6,8 +6,8 @@ from omegaconf import OmegaConf
 
 from vdemo.config import repo_path
 from vdemo.envs.observations import LAYOUTS
-from vdemo.training.export import export_onnx
 from vdemo.skills.policy import load_skill_policy
+from vdemo.training.export import export_onnx
 
 
 def main(argv: list[str]) -> None:

@@ -9,8 +9,8 @@ import sys
 from vdemo.cli import run_cli
 from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.planner import PlanningError
-from vdemo.skills.repository import build_domain
 from vdemo.planning.session import describe_state, setup_from_config
+from vdemo.skills.repository import build_domain
 
 
 def main(argv: list[str]) -> int:

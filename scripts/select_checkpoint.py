@@ -9,7 +9,6 @@ Writes selection.csv into the run folder, best first.
 """
 
 import sys
-from pathlib import Path
 
 from vdemo.cli import int_option, parse_options, run_cli
 from vdemo.config import repo_path

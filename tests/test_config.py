@@ -96,7 +96,11 @@ def test_task_phases_are_checked_too():
 ])
 def test_deployment_values_that_cannot_work_name_their_key(name, override, key):
     from vdemo.deploy_config import compose_deploy_family as compose
-    from vdemo.deploy_config import validate_deploy, validate_evaluate_tasks, validate_plan
+    from vdemo.deploy_config import (
+        validate_deploy,
+        validate_evaluate_tasks,
+        validate_plan,
+    )
 
     check = {"deploy": validate_deploy, "plan": validate_plan, "evaluate_tasks": validate_evaluate_tasks}[name]
     check(compose(name, []))  # the shipped values pass
@@ -104,6 +108,7 @@ def test_deployment_values_that_cannot_work_name_their_key(name, override, key):
         check(compose(name, [override]))
 
 
+@pytest.mark.slow
 def test_deployment_scripts_refuse_bad_values_before_any_work(tmp_path):
     import subprocess
     import sys
@@ -118,6 +123,7 @@ def test_deployment_scripts_refuse_bad_values_before_any_work(tmp_path):
     assert not (tmp_path / "results.csv").exists()
 
 
+@pytest.mark.slow
 def test_a_missing_menagerie_names_the_model_and_the_variable(monkeypatch, tmp_path):
     from vdemo.deploy.arm import RobotConfigError, menagerie_spec
 

@@ -116,8 +116,8 @@ def test_failed_episodes_are_counted_and_kept_out(tmp_path):
 
 
 def test_keyboard_operator_moves_rotates_and_toggles():
-    from vdemo.collectors.devices import GLFW_CODES, KeyboardOperator
     from vdemo import geometry as geo
+    from vdemo.collectors.devices import GLFW_CODES, KeyboardOperator
 
     op = KeyboardOperator(step=0.01, angle=np.deg2rad(10))
     op.reset(None, np.array([0, 0, 0.2, 1, 0, 0, 0]))
@@ -160,6 +160,7 @@ def test_committed_demo_datasets_match_the_envs():
     assert torch.isfinite(grasp.episode(0)["observation"]).all()
 
 
+@pytest.mark.slow
 def test_append_after_a_kill_continues_the_seeds_and_keeps_every_grasp_state(tmp_path):
     from vdemo.config import load_config
 

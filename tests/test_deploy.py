@@ -2,14 +2,14 @@ import mujoco
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT
 from omegaconf import OmegaConf
 
-from vdemo.deploy.objects import revolution_mesh, sample_object, water_bottle_profile
-from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
-from vdemo.deploy.tabletop import build_tabletop
+from conftest import ROOT
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot, RobotConfigError
+from vdemo.deploy.objects import revolution_mesh, sample_object, water_bottle_profile
+from vdemo.deploy.tabletop import build_tabletop
+from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 
 RCFG = OmegaConf.load(ROOT / "conf" / "robot" / "panda.yaml")
 
@@ -90,6 +90,7 @@ def test_revolution_mesh_is_closed_and_sized():
     assert set(edges.values()) == {2}  # every edge shared by two triangles: watertight
 
 
+@pytest.mark.slow
 def test_scripted_stand_in_pick_and_place_on_the_panda():
     from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
@@ -153,8 +154,8 @@ def test_runtime_detects_a_failed_operator_and_replans():
 
 def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
     from vdemo.config import load_config
-    from vdemo.planning.abstraction import Grid
     from vdemo.deploy.runtime import Runtime
+    from vdemo.planning.abstraction import Grid
 
     cube = sample_object("cube", np.random.default_rng(0), load_config([]).env.world)
     cfg = OmegaConf.create({"place_region": "box", "zone_radius": 0.02})
@@ -209,6 +210,7 @@ class Opener:
         return np.concatenate([self.policy(observation, target_pose)[:-1], [0.0]])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("hold", [True, False])
 def test_place_holds_the_grip_when_configured(hold):
     from vdemo.deploy.episode import ScriptedStandIn, run_episode
@@ -235,6 +237,7 @@ def test_pick_and_place_table_reports_task_success_with_replans():
     assert line.startswith("| cube | lat | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 0 ± 0.0 | 100 ± 0.0 |")
 
 
+@pytest.mark.slow
 def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     """G can flicker off (one pad touching) while the object is still carried."""
     from vdemo.deploy.episode import ScriptedStandIn, run_episode
@@ -342,6 +345,7 @@ def _combine(*folders):
                           capture_output=True, text=True, timeout=120, check=False)
 
 
+@pytest.mark.slow
 def test_combined_task_tables_equal_one_run(tmp_path):
     whole = _pnp_run(tmp_path / "whole", ["cylinder", "cube"])
     _pnp_run(tmp_path / "a", ["cylinder"])
@@ -353,6 +357,7 @@ def test_combined_task_tables_equal_one_run(tmp_path):
     assert (tmp_path / "out" / "chart.png").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_combining_task_tables_refuses_overlap_and_mixed_inputs(tmp_path):
     from vdemo.deploy.evaluation import combine_runs
 

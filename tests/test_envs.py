@@ -187,23 +187,6 @@ def test_render_frame(make_cfg):
     assert frame.shape == (48, 64, 3) and frame.std() > 0
 
 
-def test_frozen_normalisation_applies_to_demos(make_cfg):
-    from vdemo.envs.make import frozen_observation_norm
-
-    cfg = make_cfg()
-    env = make_env(cfg, normalize=True, seed=0)
-    env.rollout(50, break_when_any_done=False)  # gather statistics
-    env.transform.freeze()
-    norm = frozen_observation_norm(env)
-    raw = make_env(cfg, seed=5)
-    torch.manual_seed(1)
-    demo = raw.rollout(10, break_when_any_done=False)
-    env.set_seed(5)
-    torch.manual_seed(1)
-    seen = env.rollout(10, break_when_any_done=False)
-    assert torch.allclose(norm(demo.clone())["observation"], seen["observation"], atol=1e-5)
-
-
 def test_focus_oversamples_heights_for_its_grasp_types(make_cfg):
     dm = make_dm_env(make_cfg("stage.object_height=[0.03,0.05]", "stage.focus.object_height=[0.12,0.14]",
                               "stage.focus.fraction=0.5", "stage.focus.grasp_types=[top]"), seed=0)

@@ -1,14 +1,14 @@
 import mujoco
 import numpy as np
 import pytest
-from test_deploy import RCFG, Fumble
 
-from vdemo.config import load_config
+from test_deploy import RCFG, Fumble
 from vdemo import geometry as geo
+from vdemo.config import load_config
+from vdemo.deploy.arm import Robot
+from vdemo.deploy.grasp_yaw import clear_grasp_yaw, footprint_clearance
 from vdemo.deploy.objects import sample_object
 from vdemo.deploy.tabletop import build_tabletop
-from vdemo.deploy.grasp_yaw import clear_grasp_yaw, footprint_clearance
-from vdemo.deploy.arm import Robot
 
 HALF = (0.1, 0.03)  # a Panda-like open hand: long along the closing axis
 
@@ -51,9 +51,9 @@ def test_hand_footprint_comes_from_the_model():
 
 
 def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
-    from vdemo.planning.abstraction import Grid
-    from vdemo.deploy_config import compose_deploy_config
     from vdemo.deploy.runtime import Runtime
+    from vdemo.deploy_config import compose_deploy_config
+    from vdemo.planning.abstraction import Grid
 
     world = load_config([]).env.world
     rng = np.random.default_rng(0)

@@ -126,6 +126,7 @@ def test_gail_action_concatenates_move_and_grip():
     assert gail_action(td).shape == (3, 8)
 
 
+@pytest.mark.slow
 def test_onnx_matches_pytorch(agent_and_losses, tmp_path):
     ort = pytest.importorskip("onnxruntime")
     from vdemo.training.export import export_onnx

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
+from vdemo import geometry as geo
 from vdemo.collectors.rollout import operator_episode
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import ControllerState, controller_to_action
-from vdemo import geometry as geo
 from vdemo.envs.make import make_dm_env, make_env
 
 

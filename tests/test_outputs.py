@@ -12,6 +12,8 @@ import yaml
 
 from conftest import ROOT
 
+pytestmark = pytest.mark.slow  # subprocesses and training runs
+
 
 def run(*args):
     return subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -56,8 +58,8 @@ def test_evaluate_checks_its_options_before_any_episode(arg, match):
 def test_a_packaging_killed_midway_leaves_the_old_skill(tmp_path, skills_copy):
     from vdemo.config import load_config
     from vdemo.deploy_config import compose_plan_config
-    from vdemo.skills.repository import build_domain
     from vdemo.skills.package import package_run
+    from vdemo.skills.repository import build_domain
     from vdemo.training.trainer import train
 
     run_dir = tmp_path / "run"
@@ -79,3 +81,6 @@ def test_a_packaging_killed_midway_leaves_the_old_skill(tmp_path, skills_copy):
     package_run([run_dir], skill)
     assert yaml.safe_load((skill / "skill.yaml").read_text())["implementation"]["trained"]
     assert (skill / "metrics_0_run.csv").is_file()
+    # weights for one grasp type keep one copy of the stages they share with the skill's own
+    top = package_run([run_dir], skill, grasp_type="top")
+    assert (top / "policy.pt").is_file() and not (top / "metrics_0_run.csv").exists()

@@ -3,15 +3,14 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT
 
+from conftest import ROOT
+from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.abstraction import Grid, Scene, SceneObject, abstract, restrict
 from vdemo.planning.domain import DomainError
-from vdemo.deploy_config import compose_plan_config
-from vdemo.skills.repository import build_domain, load_domain
 from vdemo.planning.planner import NoPlan, Planner, PlanningLimit, Problem
 from vdemo.planning.problems import make_problem
-from vdemo.skills.repository import SkillRepository
+from vdemo.skills.repository import SkillRepository, build_domain, load_domain
 
 GRID = Grid()  # authors' 0.04 m grid: 6 rows x 10 columns
 
@@ -230,6 +229,7 @@ def test_repository_reports_learned_and_primitive_skills():
 
 
 # ---- HDDL ---------------------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["pick_and_place", "clear_and_place"])
 def test_hddl_export_parses_with_unified_planning(tmp_path, name):
     up_io = pytest.importorskip("unified_planning.io")

@@ -17,6 +17,9 @@ from vdemo.config import ConfigError, load_config
 from vdemo.training import checkpoint as ckpt
 from vdemo.training.trainer import train
 
+pytestmark = pytest.mark.slow  # subprocesses and training runs
+
+
 TINY = ["task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false"]
 PHASES = ["ppo_gail_bc"] * 2 + ["ppo_gail_1"] * 2 + ["ppo_gail_2"] * 2
 

@@ -1,13 +1,14 @@
 import mujoco
 import numpy as np
+import pytest
+
 from test_deploy import Hold
 from test_grasp_yaw import _scene
-
 from vdemo.config import load_config
 from vdemo.deploy.objects import sample_object
-from vdemo.planning.abstraction import Grid
 from vdemo.deploy.runtime import Runtime
 from vdemo.deploy_config import compose_deploy_config, compose_plan_config
+from vdemo.planning.abstraction import Grid
 from vdemo.skills.repository import build_domain
 
 
@@ -30,6 +31,7 @@ def _decisions(rt, op):
     return ok, n[0]
 
 
+@pytest.mark.slow
 def test_a_held_object_is_carried_slower_than_an_empty_hand_moves():
     rt = _runtime()
     ok, empty = _decisions(rt, lambda: rt.move_to("far"))
@@ -93,6 +95,7 @@ def test_carries_run_with_the_noslip_pass_and_the_skills_without():
     assert rt.model.opt.noslip_iterations == 0  # restored for the skill that follows
 
 
+@pytest.mark.slow
 def test_pick_up_that_stays_closed_on_nothing_fails_early():
     rt = _runtime()
     rt.policies = {"pickUp": Hold(close=True)}  # closes at once, far above the object
@@ -106,6 +109,7 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
     assert not outcome.success and outcome.reason == "step limit"
 
 
+@pytest.mark.slow
 def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
     from vdemo.deploy import runtime
     from vdemo.deploy.episode import ScriptedStandIn, run_episode

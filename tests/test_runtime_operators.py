@@ -59,6 +59,7 @@ def test_an_operator_without_a_skill_or_symbolic_definition_is_an_error(skills_c
         runtime(domain, None).run_operator(("move", "home", "box"))
 
 
+@pytest.mark.slow
 def test_an_untrained_learned_skill_is_an_error(skills_copy):
     spec = yaml.safe_load((skills_copy / "place" / "skill.yaml").read_text())
     spec["implementation"]["trained"] = False

@@ -1,7 +1,11 @@
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT
+
+pytestmark = pytest.mark.slow  # subprocesses and training runs
 
 
 def run(*args):
@@ -15,7 +19,8 @@ def test_train_runs_end_to_end_with_tiny_overrides(tmp_path):
     assert "done: 6 updates" in out.stdout
     assert (tmp_path / "final.pt").is_file() and (tmp_path / "metrics.csv").is_file()
     plot = run("scripts/plot_training.py", str(tmp_path))
-    assert plot.returncode == 0, plot.stderr and (tmp_path / "training_curves.png").is_file()
+    assert plot.returncode == 0, plot.stderr
+    assert (tmp_path / "training_curves.png").is_file()
 
 
 def test_train_rejects_a_misspelt_key(tmp_path):

@@ -9,6 +9,7 @@ from vdemo.training.trainer import train
 TINY = ["preset=tiny", "logger.progress=false"]
 
 
+@pytest.mark.slow
 def test_phases_carry_weights_normaliser_and_optimiser(tmp_path):
     cfg = load_config(["task=grasp", "stage=fixed_height", *TINY])
     result = train(cfg, tmp_path)
@@ -26,6 +27,7 @@ def test_phases_carry_weights_normaliser_and_optimiser(tmp_path):
     assert df["lr"].iloc[2] == pytest.approx(5e-5)
 
 
+@pytest.mark.slow
 def test_resume_continues_from_the_saved_update(tmp_path):
     cfg = load_config(["task=grasp", "stage=fixed_height", *TINY])
     stopped = train(cfg, tmp_path, stop_after=3)
@@ -37,6 +39,7 @@ def test_resume_continues_from_the_saved_update(tmp_path):
     assert df["wall_time"].is_monotonic_increasing  # the clock goes on from the checkpoint
 
 
+@pytest.mark.slow
 def test_random_height_starts_from_fixed_height(tmp_path, monkeypatch):
     monkeypatch.setenv("VDEMO_REGISTRY", str(tmp_path / "registry"))
     with pytest.raises(ConfigError, match="no finished grasp/fixed_height run"):
@@ -67,6 +70,7 @@ def test_lesson_switches_on_success(tmp_path):
     env.close()
 
 
+@pytest.mark.slow
 def test_policy_grasp_states_feed_place(tmp_path):
     from vdemo.training.place_starts import collect_policy_grasp_states
     from vdemo.training.policy import load_policy
@@ -79,6 +83,7 @@ def test_policy_grasp_states_feed_place(tmp_path):
     assert torch.isfinite(ckpt.load(result["final"])["agent"]["norm"]["mean"]).all()
 
 
+@pytest.mark.slow
 def test_snapshots_are_kept_every_n_updates(tmp_path):
     cfg = load_config(["task=grasp", "stage=fixed_height", *TINY, "logger.snapshot_every=2"])
     train(cfg, tmp_path)
@@ -116,6 +121,7 @@ def test_a_bad_grasp_type_route_is_a_clear_error(tmp_path, routes, error, match)
         load_skill_policy(skill)
 
 
+@pytest.mark.slow
 def test_place_starts_from_a_packaged_grasp_skill(tmp_path):
     from vdemo.training.place_starts import grasp_states_for_place
 

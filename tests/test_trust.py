@@ -38,6 +38,7 @@ def add_pickled_field(folder, marker):
     shutil.rmtree(scratch)
 
 
+@pytest.mark.slow
 def test_a_crafted_checkpoint_is_refused_everywhere_it_is_read(tmp_path):
     from vdemo.training import checkpoint as ckpt
 
@@ -117,8 +118,8 @@ def edit(folder, fn):
 
 
 def repository(root):
-    from vdemo.skills.repository import build_domain
     from vdemo.deploy_config import compose_plan_config
+    from vdemo.skills.repository import build_domain
 
     return build_domain(compose_plan_config(["domain=pick_and_place"]).domain, root)[1]
 
@@ -135,8 +136,8 @@ def test_a_callable_outside_the_project_primitives_is_refused_without_import(ski
             repository(skills_copy)
     assert not marker.exists() and "skills.move.payload" not in sys.modules
     # an explicit allow-list admits a user's own primitive, imported only when called
-    from vdemo.skills.repository import SkillRepository
     from vdemo.deploy_config import compose_plan_config
+    from vdemo.skills.repository import SkillRepository
 
     types = compose_plan_config(["domain=pick_and_place"]).domain.types
     from omegaconf import OmegaConf

@@ -10,6 +10,10 @@ import math
 import mujoco
 import numpy as np
 
+# Both worlds put the table top at z = 0: an object whose centre is this far below it has
+# fallen off the table (training failure, deployment's disposal, pickUp's "fell off").
+OFF_TABLE_Z = -0.05
+
 # Bounding-box corner signs, in the order the observation lists the 8 corners.
 CORNER_SIGNS = np.array(
     [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdemo.collectors.teleop import ControllerState, Operator
 from vdemo import geometry as geo
+from vdemo.collectors.teleop import ControllerState, Operator
 
 # GLFW key codes, as the MuJoCo viewer's key callback reports them
 KEYS = {

@@ -21,7 +21,11 @@ from vdemo.collectors.demos import DemoWriter, episode_metas, grasp_state_record
 from vdemo.collectors.rollout import operator_episode
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.config import OperatorStyle, repo_path
-from vdemo.envs.grasp_states import load_grasp_states, record_grasp_state, save_grasp_states
+from vdemo.envs.grasp_states import (
+    load_grasp_states,
+    record_grasp_state,
+    save_grasp_states,
+)
 from vdemo.envs.make import make_env
 
 

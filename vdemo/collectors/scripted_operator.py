@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vdemo import geometry as geo
 from vdemo.collectors.teleop import ControllerState, Operator
 from vdemo.config import OperatorStyle
-from vdemo import geometry as geo
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 
 DOWN_QUAT = np.array([1.0, 0.0, 0.0, 0.0])

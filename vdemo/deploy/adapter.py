@@ -13,8 +13,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vdemo.config import GRASP_TYPES
 from vdemo import geometry as geo
+from vdemo.config import GRASP_TYPES
 from vdemo.envs.base_task import process_action
 from vdemo.envs.observations import LAYOUTS
 
@@ -70,7 +70,7 @@ class SkillAdapter:
 
     # ---- observation -----------------------------------------------------------------
     def grasped(self) -> bool:
-        """Deployed G: closing and both finger pads touch the object (FACTS.md)."""
+        """Deployed G: closing and both finger pads touch the object (paper §5)."""
         left, right = self.robot.pad_contacts(self.geoms)
         return self.closing and left and right
 

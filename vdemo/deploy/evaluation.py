@@ -4,16 +4,19 @@
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from vdemo.config import repo_path
 from vdemo.deploy.episode import run_episode
+from vdemo.skills.repository import SPEC, weights_version
 from vdemo.training.evaluate import t_interval
 
 STAGES = ("pickUp", "move", "place", "release")
-PAPER_PNP = {  # FACTS.md, whole task = release
+PAPER_PNP = {  # docs/paper.md, whole task = release
     ("cylinder", "top"): (100, 100, 100, 100), ("wine_glass", "top"): (100, 100, 100, 94),
     ("cube", "top"): (100, 98, 92, 92), ("water_bottle", "top"): (86, 84, 64, 64),
     ("cylinder", "lat"): (92, 90, 84, 84), ("wine_glass", "lat"): (94, 92, 90, 90),
@@ -144,6 +147,23 @@ def combine_runs(run_dirs) -> tuple[str, pd.DataFrame, pd.DataFrame]:
     return experiment, df, pd.concat(operators, ignore_index=True) if operators else pd.DataFrame()
 
 
+def stamp(skills_dir) -> str:
+    """What a table was measured with: the commit (``+changes`` when the work tree differs)
+    and the weights version of every trained skill in ``skills_dir``."""
+    root = repo_path(".")
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
+                                check=True).stdout.strip()
+        changed = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                                 capture_output=True, text=True, check=True).stdout.strip()
+        commit += "+changes" if changed else ""
+    except (OSError, subprocess.CalledProcessError):
+        commit = "unknown"
+    folders = sorted(p for p in repo_path(skills_dir).iterdir() if (p / SPEC).is_file() and not p.name.startswith("."))
+    versions = [f"{p.name}={v}" for p in folders if (v := weights_version(p)) is not None]
+    return ", ".join([f"commit {commit}", *versions])
+
+
 def run_policy(run) -> str:
     """The policy an evaluate_tasks run used, from the first line of its table.md."""
     first = (Path(run) / "table.md").read_text().splitlines()[0] if (Path(run) / "table.md").exists() else ""
@@ -152,14 +172,22 @@ def run_policy(run) -> str:
     return first.removeprefix("policy=")
 
 
-def write_tables(experiment: str, df: pd.DataFrame, operators: pd.DataFrame, out, policy: str) -> str:
-    """results.csv, operators.csv, table.md and chart.png in ``out``; returns the table."""
+def run_stamp(run) -> str:
+    """The stamp line of an evaluate_tasks run's table.md ("" for runs made before stamps)."""
+    lines = (Path(run) / "table.md").read_text().splitlines()
+    return lines[1].removeprefix("stamp: ") if len(lines) > 1 and lines[1].startswith("stamp: ") else ""
+
+
+def write_tables(experiment: str, df: pd.DataFrame, operators: pd.DataFrame, out, policy: str, stamp: str = "") -> str:
+    """results.csv, operators.csv, table.md (headed by the policy and the ``stamp``) and
+    chart.png in ``out``; returns the table."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     table = pick_and_place_table(df) if experiment == "pick_and_place" else clear_and_place_table(df)
     df.to_csv(out / "results.csv", index=False)
     operators.to_csv(out / "operators.csv", index=False)
-    (out / "table.md").write_text(f"policy={policy}\n\n{table}\n")
+    head = f"policy={policy}\n" + (f"stamp: {stamp}\n" if stamp else "")
+    (out / "table.md").write_text(f"{head}\n{table}\n")
     bar_chart(df, experiment, out / "chart.png")
     return table
 

@@ -16,6 +16,8 @@ import mujoco
 import numpy as np
 
 from vdemo import geometry as geo
+from vdemo.deploy.adapter import SkillAdapter, SkillFrame
+from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
 from vdemo.planning.abstraction import (
     BOX,
@@ -27,10 +29,8 @@ from vdemo.planning.abstraction import (
     abstract,
     restrict,
 )
-from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
-from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 
 
 class ExecutionError(RuntimeError):
@@ -68,7 +68,6 @@ class Runtime:
         self.held: str | None = None
         self.on_step = on_step
         self.locations: dict = {}
-        self.start_z = {}
 
     # ---- sensing ---------------------------------------------------------------------
     def object_xyz(self, name: str) -> np.ndarray:
@@ -83,7 +82,7 @@ class Runtime:
                 table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
             elif abs(x - bx) <= BOX_INNER[0] and abs(y - by) <= BOX_INNER[1] and z < 0.15:
                 placed[name] = BOX
-            elif z < -0.05 or self.grid.index(x, y) is None:
+            elif z < geo.OFF_TABLE_Z or self.grid.index(x, y) is None:
                 placed[name] = DISPOSAL
             else:
                 table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
@@ -194,7 +193,7 @@ class Runtime:
         # a held object is carried slower: a glass held by its stem sits on its grasp like an
         # inverted pendulum, and the carry's accelerations tip it out of the fingers
         speed = self.cfg.move_speed if self.held is None else self.cfg.carry_speed
-        if self.held is not None:  # lift before carrying (FACTS: 0.2 m)
+        if self.held is not None:  # lift before carrying (docs/paper.md: 0.2 m)
             pos, _ = self.robot.site_pose()
             keep = self._hand_quat()
             self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep, speed=speed)
@@ -252,7 +251,7 @@ class Runtime:
         def done(a):
             if a.grasped() and self.object_xyz(obj)[2] - z0 >= self.cfg.lift_success:
                 return True, ""
-            if self.object_xyz(obj)[2] < -0.05:
+            if self.object_xyz(obj)[2] < geo.OFF_TABLE_Z:
                 return False, "object fell off the table"
             # the hand closed beside the object and stays closed on nothing: the policy has no
             # finger-width input to notice, and hovers until the step limit (traced on short

@@ -1,31 +1,22 @@
 """Deployment scene with MjSpec: the arm on a table, objects, an open box (paper §5).
 
 Frames: the robot base is the world origin and the table top the plane z = 0. The authors'
-object ranges (FACTS.md: x 0.125-0.351 m, y -0.2-0.2 m "in the robot frame") are measured
+object ranges (docs/paper.md: x 0.125-0.351 m, y -0.2-0.2 m "in the robot frame") are measured
 from a workspace origin ``workspace_x`` in front of the base: their robot frame is not the
 Panda base, and 0.125 m from its own base the hand cannot reach the table.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import mujoco
 import numpy as np
 
-from vdemo.deploy.objects import ObjectSpec, add_object
 from vdemo.deploy.arm import load_robot_spec
+from vdemo.deploy.objects import ObjectSpec, add_object
 
 TABLE, BOX = "table", "box"
 BOX_INNER = (0.12, 0.12)  # half sizes of the box floor: room for a hand that holds from the side
 BOX_WALL = (0.005, 0.02)  # thickness, height: a tray, so a side-held object's wrist clears the rim
-
-
-@dataclass
-class SceneObjects:
-    names: list[str] = field(default_factory=list)
-    specs: dict[str, ObjectSpec] = field(default_factory=dict)
-    box_xy: tuple[float, float] = (0.5, -0.2)
 
 
 def build_tabletop(rcfg, objects: list[tuple[str, ObjectSpec, tuple[float, float]]], box_xy,

@@ -107,7 +107,7 @@ class GripperTask(base.Task):
             any(e < a - margin or e > b + margin for e, a, b in zip(ee, lo, hi))
             or not (lo[0] - margin <= ox <= hi[0] + margin)
             or not (lo[1] - margin <= oy <= hi[1] + margin)
-            or oz < -0.05
+            or oz < geo.OFF_TABLE_Z
         )
 
     def check_failure(self, physics, contacts: dict, *, released: bool, object_hit: bool = False) -> None:

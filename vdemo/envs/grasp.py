@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdemo.config import GRASP_TYPES
 from vdemo import geometry as geo
+from vdemo.config import GRASP_TYPES
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT
 from vdemo.robots.floating_gripper import FINGER_TRAVEL

@@ -18,8 +18,8 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
-from vdemo import storage
 from vdemo import geometry as geo
+from vdemo import storage
 
 FORMAT_VERSION = 1
 INFO = "info.json"

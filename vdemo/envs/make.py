@@ -12,15 +12,7 @@ from __future__ import annotations
 import numpy as np
 from dm_control.mujoco import wrapper
 from dm_control.rl import control
-from torchrl.envs import (
-    Compose,
-    DMControlWrapper,
-    ObservationNorm,
-    ParallelEnv,
-    SerialEnv,
-    TransformedEnv,
-    VecNormV2,
-)
+from torchrl.envs import DMControlWrapper, ParallelEnv, SerialEnv
 
 from vdemo.config import ConfigError, validate
 from vdemo.envs.grasp import GraspTask
@@ -92,26 +84,12 @@ class VdemoEnv(DMControlWrapper):
         return self._env.physics
 
 
-def make_env(cfg, *, normalize: bool = False, grasp_states=None, seed: int | None = None):
-    """One TorchRL env for ``cfg``; ``normalize`` appends running observation normalisation
-    (``VecNormV2``) whose frozen statistics can be applied to demonstrations with
-    ``frozen_observation_norm``."""
+def make_env(cfg, *, grasp_states=None, seed: int | None = None):
+    """One TorchRL env for ``cfg``."""
     env = VdemoEnv(make_dm_env(cfg, grasp_states=grasp_states, seed=seed))
     if seed is not None:
         env.set_seed(seed)
-    if normalize:
-        env = TransformedEnv(env, VecNormV2(in_keys=["observation"], decay=0.9999, eps=1e-4))
     return env
-
-
-def frozen_observation_norm(env) -> ObservationNorm:
-    """The env's ``VecNormV2`` statistics as a frozen ``ObservationNorm``, to pass stored
-    demonstrations through exactly what the policy sees."""
-    transforms = env.transform if isinstance(env.transform, Compose) else [env.transform]
-    for t in transforms:
-        if isinstance(t, VecNormV2):
-            return t.to_observation_norm()
-    raise ValueError("env has no VecNormV2 transform; build it with make_env(cfg, normalize=True)")
 
 
 def make_batched_env(cfg, num_envs: int, *, workers: int = 2, backend: str = "vec", grasp_states=None):

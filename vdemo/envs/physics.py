@@ -71,9 +71,6 @@ class TrainingPhysics(Physics):
         rot = self.data.ptr.xmat[b].reshape(3, 3)
         return self.data.ptr.xpos[b] + (geo.CORNER_SIGNS * self.object_half_extents()) @ rot.T
 
-    def flat_corners(self) -> np.ndarray:
-        return self.object_corners().reshape(-1)
-
     def object_axis(self) -> np.ndarray:
         return self.data.ptr.xmat[self._ids()["obj_body"]].reshape(3, 3)[:, 2].copy()
 

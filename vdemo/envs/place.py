@@ -18,8 +18,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vdemo.config import repo_path
 from vdemo import geometry as geo
+from vdemo.config import repo_path
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.grasp_states import load_grasp_states
 from vdemo.envs.observations import PLACE_LAYOUT

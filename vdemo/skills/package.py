@@ -80,7 +80,11 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
     if weights is not None:
         frames[-1] = frames[-1][frames[-1]["update"] <= final["state"]["update"]]
     for i, (run, df) in enumerate(zip(run_dirs, frames)):
-        df.to_csv(out / f"metrics_{i}_{Path(run).name}.csv", index=False)
+        path = out / f"metrics_{i}_{Path(run).name}.csv"
+        df.to_csv(path, index=False)
+        shared = skill_dir / path.name  # a grasp type's stages that the skill's own weights share
+        if grasp_type is not None and shared.is_file() and shared.read_bytes() == path.read_bytes():
+            path.unlink()
     metrics = stage_summary(run_dirs, frames)
     if weights is not None:
         metrics["weights"] = f"{Path(weights).parent.name}/{Path(weights).name}"  # run folder / snapshot

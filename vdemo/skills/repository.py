@@ -17,19 +17,25 @@ names start with a dot (a packaging run's temporary copy) are skipped.
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
-
 from omegaconf import OmegaConf
 
 from vdemo.config import CONF_DIR, repo_path
 from vdemo.envs.observations import LAYOUTS
 from vdemo.planning import primitives
-from vdemo.planning.domain import Domain, DomainError, Operator, parse_domain, parse_operator
+from vdemo.planning.domain import (
+    Domain,
+    DomainError,
+    Operator,
+    parse_domain,
+    parse_operator,
+)
 
 SPEC = "skill.yaml"
 # a learned skill's files, by role; packaging writes them under these names
@@ -149,6 +155,20 @@ class SkillRepository:
 
     def build_domain(self, domain_data: dict, source: str):
         return parse_domain(domain_data, source, self.operators())
+
+
+def weights_version(folder: Path) -> str | None:
+    """A short hash of a skill folder's weight files (``*.pt``, sub-folders included): the
+    version a result was measured with. ``None`` for a skill without weights."""
+    folder = Path(folder)
+    files = sorted(p for p in folder.rglob("*.pt") if not any(x.startswith(".") for x in p.relative_to(folder).parts))
+    if not files:
+        return None
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(str(path.relative_to(folder)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:12]
 
 
 def build_domain(domain_cfg, skills_dir) -> tuple[Domain, SkillRepository]:

@@ -7,7 +7,12 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from vdemo.training.policy import deterministic_episode, load_policy, policy_env, with_task
+from vdemo.training.policy import (
+    deterministic_episode,
+    load_policy,
+    policy_env,
+    with_task,
+)
 
 FULL_HEIGHT = (0.03, 0.14)  # the paper's cylinder heights: grasp success is reported over all of them
 

@@ -37,7 +37,6 @@ from vdemo.training.place_starts import grasp_states_for_place
 from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
 
 
-
 def make_train_env(cfg, num_envs: int, grasp_states=None):
     envs = [make_dm_env(cfg, grasp_states=grasp_states) for _ in range(num_envs)]
     env = TransformedEnv(VdemoVecEnv(envs, envs[0].task.layout.size))
