@@ -13,43 +13,45 @@ render: false
 out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)
 policy: skills                # skills: the trained skills; scripted: the scripted operator as stand-in
 skills: skills
+# The runtime's own settings, per operator. What a skill was trained with (M_P, M_theta,
+# the decision period, lift height, n_place, zone sizes, upright limit, release patience) is
+# read from the skill's config.yaml, never repeated here. ASSIST marks a rule that overrides
+# a policy decision, tuned on the Panda: a debt of the transfer, not of the skill
+# (vdemo/deploy_config.py: ASSISTS says why each exists).
 runtime:
-  replan: false
-  max_replans: 2
-  control_timestep: 0.05      # as in training
-  max_translation: 0.005      # M_P, as in training
-  max_rotation_deg: 1.0       # M_theta
-  move_speed: 0.01            # m per decision for predefined moves
-  carry_speed: 0.0025         # ... and for moves that carry a held object (5 cm/s)
-  carry_noslip_iterations: 5  # MuJoCo noslip post-pass while carrying: no frictional creep
-  turn_speed_deg: 3.0         # degrees per decision for predefined turns
-  turn_tolerance_deg: 3.0     # a move has arrived once within this of its orientation
-  grasp_yaw: clearance        # top pickUp: clearance turns the open hand clear of neighbours; keep
-  reach_tolerance: 0.01
-  approach_height: 0.2        # pre-grasp hover above the table (training spawn: 0.15-0.38)
-  approach_clearance: 0.08    # pickUp starts at least this far above the object's top
-  carry_height: 0.25
-  lift_height: 0.2            # docs/paper.md: lift 0.2 m before carrying
-  lift_success: 0.026         # pickUp succeeds as in training: lifted 0.026 m while grasped
-  pick_steps: 400
-  side_descend_tilt_deg: 45.0 # side pickUp: no descent until the hand has turned this far from down (0: off)
-  top_close_centring: 0.005   # top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
-  top_pick_holds_grip: true   # top pickUp: the hand stays closed once both pads hold the object
-  miss_patience: 60           # pickUp fails after this many decisions closed on nothing (0: never)
-  place_steps: 400
-  place_speed_scale: 0.5      # place moves at this fraction of M_P and M_theta (1: as trained)
-  place_holds_grip: true      # place keeps the hand closed (release is its own operator); false: the skill's C
-  release_decisions: 10
-  retreat_distance: 0.08      # release backs the hand out this far along its approach axis
-  release_patience: 3         # decisions without G before "dropped", as in training ...
-  drop_distance: 0.02         # ... once the object has also moved this far relative to the hand
-  n_place: 10                 # place success as in training
-  place_region: box           # box: object wholly on the box floor (the effect (at ?o box)); zone: as in training
-  zone_radius: 0.02           # place_region=zone: base centre within this of the box centre
-  zone_tolerance: 0.01
-  upright_max_deg: 10.0
-  disposal_xy: [0.35, -0.6]   # off the table: dropped obstacles fall to the floor
-  home_xy: [0.55, 0.0]
+  plans:
+    replan: false
+    max_replans: 2
+  motion:                     # the move primitive and the runtime's own approach motions
+    move_speed: 0.01          # m per decision for predefined moves
+    carry_speed: 0.0025       # ... and for moves that carry a held object (5 cm/s)
+    carry_noslip_iterations: 5  # MuJoCo noslip post-pass while carrying: no frictional creep
+    turn_speed_deg: 3.0       # degrees per decision for predefined turns
+    turn_tolerance_deg: 3.0   # a move has arrived once within this of its orientation
+    reach_tolerance: 0.01
+    approach_height: 0.2      # pre-grasp hover above the table (training spawn: 0.15-0.38)
+    carry_height: 0.25
+    carry_lift: 0.2           # docs/paper.md: lift to 0.2 m before carrying
+    disposal_xy: [0.35, -0.6] # off the table: dropped obstacles fall to the floor
+    home_xy: [0.55, 0.0]
+  pick:                       # learned skills of the grasp layout (pickUp)
+    steps: 400
+    approach_clearance: 0.08  # pickUp starts at least this far above the object's top
+    grasp_yaw: clearance      # top pickUp: clearance turns the open hand clear of neighbours; keep
+    miss_patience: 60         # pickUp fails after this many decisions closed on nothing (0: never)
+    side_descend_tilt_deg: 45.0 # ASSIST side pickUp: no descent until the hand has turned this far from down (0: off)
+    top_close_centring: 0.005 # ASSIST top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
+    top_pick_holds_grip: true # ASSIST top pickUp: the hand stays closed once both pads hold the object
+  place:                      # learned skills of the place layout (place)
+    steps: 400
+    region: box               # box: object wholly on the box floor (the effect (at ?o box)); zone: the skill's zone
+    drop_distance: 0.02       # "dropped" once G is lost and the object moved this far relative to the hand
+    place_speed_scale: 0.5    # ASSIST place moves at this fraction of the skill's M_P and M_theta (1: as trained)
+    place_holds_grip: true    # ASSIST place keeps the hand closed (release is its own operator); false: the skill's C
+  release:                    # the release primitive
+    decisions: 10
+    retreat_distance: 0.08    # release backs the hand out this far along its approach axis
+    rise_limit: 0.026         # release fails if the object rose this far with the hand
 workspace:
   x: [0.425, 0.651]           # authors' x 0.125-0.351 m, from a workspace origin 0.3 m ahead of the base
   y: [-0.2, 0.2]

@@ -21,6 +21,7 @@ from torchrl.collectors import MultiSyncCollector
 
 from vdemo.config import load_config
 from vdemo.envs.make import build_physics, make_batched_env, make_env
+from vdemo.envs.observations import GRIP, MOVE
 
 
 class FixedAction(nn.Module):
@@ -33,7 +34,7 @@ class FixedAction(nn.Module):
 
 
 def fixed_policy():
-    return TensorDictModule(FixedAction(), in_keys=["observation"], out_keys=[("action", "move"), ("action", "grip")])
+    return TensorDictModule(FixedAction(), in_keys=["observation"], out_keys=[MOVE, GRIP])
 
 
 def raw_physics_rate(cfg, steps: int) -> float:

@@ -82,9 +82,9 @@ def test_task_phases_are_checked_too():
 
 
 @pytest.mark.parametrize("name, override, key", [
-    ("deploy", "runtime.max_translation=-0.005", "runtime.max_translation"),
-    ("deploy", "runtime.place_speed_scale=2", "runtime.place_speed_scale"),
-    ("deploy", "runtime.grasp_yaw=sideways", "runtime.grasp_yaw"),
+    ("deploy", "runtime.motion.move_speed=-0.005", "runtime.motion.move_speed"),
+    ("deploy", "runtime.place.place_speed_scale=2", "runtime.place.place_speed_scale"),
+    ("deploy", "runtime.pick.grasp_yaw=sideways", "runtime.pick.grasp_yaw"),
     ("deploy", "obstacles=-1", "obstacles"),
     ("deploy", "object=glass", "object"),
     ("deploy", "mode=diag", "mode"),
@@ -115,9 +115,9 @@ def test_deployment_scripts_refuse_bad_values_before_any_work(tmp_path):
 
     from conftest import ROOT
 
-    for args in (["scripts/plan.py", "problem.object=glass"], ["scripts/deploy.py", "runtime.max_translation=-1"],
+    for args in (["scripts/plan.py", "problem.object=glass"], ["scripts/deploy.py", "runtime.pick.steps=-1"],
                  ["scripts/evaluate_tasks.py", "modes=[diag]", f"hydra.run.dir={tmp_path}"],
-                 ["scripts/deploy.py", "runtime.max_translatio=1"]):
+                 ["scripts/deploy.py", "runtime.max_translation=0.005"]):
         out = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=120)
         assert out.returncode != 0 and out.stderr.startswith("error: ") and "Traceback" not in out.stderr, out.stderr
     assert not (tmp_path / "results.csv").exists()

@@ -139,12 +139,12 @@ def Fumble():
 
 
 def test_runtime_detects_a_failed_operator_and_replans():
-    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
-                                 "runtime.replan=true", "runtime.max_replans=1", "runtime.pick_steps=20"])
-    policies = {"pickUp": Fumble(), "place": ScriptedStandIn("place", cfg, 0)}
+                                 "runtime.plans.replan=true", "runtime.plans.max_replans=1", "runtime.pick.steps=20"])
+    policies = {"pickUp": Fumble(), "place": make_policies(cfg, 0)["place"]}
     result = run_episode(cfg, policies=policies)
     assert not result["success"] and result["failed_operator"] == "pickUp(top, target)"
     assert result["replans"] == 1
@@ -158,20 +158,20 @@ def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
     from vdemo.planning.abstraction import Grid
 
     cube = sample_object("cube", np.random.default_rng(0), load_config([]).env.world)
-    cfg = OmegaConf.create({"place_region": "box", "zone_radius": 0.02})
+    cfg = OmegaConf.create({"place": {"region": "box"}})
     rt = Runtime(cfg, None, None, None, Grid(cell=0.04, x=(0.4, 0.6), y=(-0.2, 0.2)), {"target": cube}, (0.5, -0.2), {})
     at = {"xyz": np.array([0.55, -0.2, 0.03])}
     rt.object_xyz = lambda name: at["xyz"]
-    assert rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]))  # 5 cm off centre, inside the box
+    assert rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]), 0.02)  # 5 cm off centre, inside the box
     at["xyz"] = np.array([0.5 + 0.12, -0.2, 0.03])  # over the wall
-    assert not rt._in_place_region("target", np.array([-0.12, 0.0, 0.0]))
-    cfg.place_region = "zone"  # the training criterion: within zone_radius of the centre
+    assert not rt._in_place_region("target", np.array([-0.12, 0.0, 0.0]), 0.02)
+    cfg.place.region = "zone"  # the training criterion: within zone_radius of the centre
     at["xyz"] = np.array([0.55, -0.2, 0.03])
-    assert not rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]))
-    assert rt._in_place_region("target", np.array([-0.01, 0.0, 0.0]))
-    cfg.place_region = "tray"
-    with pytest.raises(ValueError, match="place_region"):
-        rt._in_place_region("target", np.zeros(3))
+    assert not rt._in_place_region("target", np.array([-0.05, 0.0, 0.0]), 0.02)
+    assert rt._in_place_region("target", np.array([-0.01, 0.0, 0.0]), 0.02)
+    cfg.place.region = "tray"
+    with pytest.raises(ValueError, match=r"runtime\.place\.region"):
+        rt._in_place_region("target", np.zeros(3), 0.02)
 
 
 def test_predefined_moves_start_and_stop_smoothly():
@@ -184,17 +184,17 @@ def test_predefined_moves_start_and_stop_smoothly():
 
 
 def test_pick_up_starts_clear_above_a_tall_object():
-    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=water_bottle", "mode=top", "policy=scripted",
-                                 "runtime.pick_steps=1"])
+                                 "runtime.pick.steps=1"])
     first = FirstObservation(Fumble())
-    result = run_episode(cfg, policies={"pickUp": first, "place": ScriptedStandIn("place", cfg, 0)})
+    result = run_episode(cfg, policies={"pickUp": first, "place": make_policies(cfg, 0)["place"]})
     bottle_height = 2 * result["runtime"].objects["target"].half_extents[2]
-    assert bottle_height + 0.01 > cfg.runtime.approach_height  # the 0.2 m approach alone would not clear it
+    assert bottle_height + 0.01 > cfg.runtime.motion.approach_height  # the 0.2 m approach alone would not clear it
     ee_height = GRASP_LAYOUT.unpack(first.first)["ee_pos"][2]  # skill frame: z above the table
-    assert ee_height >= bottle_height + cfg.runtime.approach_clearance - cfg.runtime.reach_tolerance
+    assert ee_height >= bottle_height + cfg.runtime.pick.approach_clearance - cfg.runtime.motion.reach_tolerance
 
 
 class Opener:
@@ -213,12 +213,13 @@ class Opener:
 @pytest.mark.slow
 @pytest.mark.parametrize("hold", [True, False])
 def test_place_holds_the_grip_when_configured(hold):
-    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
-                                 f"runtime.place_holds_grip={str(hold).lower()}"])
-    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": Opener(ScriptedStandIn("place", cfg, 0))}
+                                 f"runtime.place.place_holds_grip={str(hold).lower()}"])
+    policies = make_policies(cfg, 0)
+    policies["place"] = Opener(policies["place"])
     result = run_episode(cfg, policies=policies)
     place = next(o for o in result["outcomes"] if o.step.startswith("place"))
     assert place.success == hold and result["success"] == hold
@@ -240,13 +241,13 @@ def test_pick_and_place_table_reports_task_success_with_replans():
 @pytest.mark.slow
 def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     """G can flicker off (one pad touching) while the object is still carried."""
-    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
     real = SkillAdapter.grasped
     monkeypatch.setattr(SkillAdapter, "grasped", lambda self: False if self.layout.name == "place" else real(self))
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted"])
-    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": ScriptedStandIn("place", cfg, 0)}
+    policies = make_policies(cfg, 0)
     result = run_episode(cfg, policies=policies)
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
 

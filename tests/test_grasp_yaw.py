@@ -52,8 +52,9 @@ def test_hand_footprint_comes_from_the_model():
 
 def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
     from vdemo.deploy.runtime import Runtime
-    from vdemo.deploy_config import compose_deploy_config
+    from vdemo.deploy_config import compose_deploy_config, compose_plan_config
     from vdemo.planning.abstraction import Grid
+    from vdemo.skills.repository import build_domain
 
     world = load_config([]).env.world
     rng = np.random.default_rng(0)
@@ -64,15 +65,16 @@ def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
     b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "bottle")
     data.qpos[model.jnt_qposadr[model.body_jntadr[b]]:][:2] = bxy
     mujoco.mj_forward(model, data)
-    cfg = compose_deploy_config(["task=clear_and_place", "runtime.pick_steps=1"]).runtime
+    cfg = compose_deploy_config(["task=clear_and_place", "runtime.pick.steps=1"]).runtime
     rt = Runtime(cfg, robot, model, data, Grid(cell=0.04, x=(0.4, 0.7), y=(-0.2, 0.2)),
-                 {"target": cyl, "bottle": bottle}, (0.5, -0.25), {"pickUp": Fumble()})
+                 {"target": cyl, "bottle": bottle}, (0.5, -0.25), {"pickUp": Fumble()},
+                 repository=build_domain(compose_plan_config(["domain=clear_and_place"]).domain, "skills")[1])
     neighbour = [(*(bxy - [0.55, 0.0]), bottle.half_extents[0])]
     assert footprint_clearance(closing, neighbour, *robot.hand_half_extents) < 0
     rt.run_grasp_skill("pickUp", mode="top", obj="target")
     closing = geo.quat_to_mat(robot.train_frame_quat())[:2, 0]
     assert footprint_clearance(closing, neighbour, *robot.hand_half_extents) > 0
     assert geo.quat_to_mat(robot.train_frame_quat())[2, 2] > 0.98  # still pointing down: only turned about z
-    cfg.grasp_yaw = "sideways"
+    cfg.pick.grasp_yaw = "sideways"
     with pytest.raises(ValueError, match="grasp_yaw"):
         rt.run_grasp_skill("pickUp", mode="top", obj="target")

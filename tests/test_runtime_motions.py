@@ -40,7 +40,7 @@ def test_a_held_object_is_carried_slower_than_an_empty_hand_moves():
     rt.held = "target"  # bookkeeping only: the carry speed follows what the runtime holds
     ok, carried = _decisions(rt, lambda: rt.move_to("far"))
     assert ok
-    ratio = rt.cfg.move_speed / rt.cfg.carry_speed
+    ratio = rt.cfg.motion.move_speed / rt.cfg.motion.carry_speed
     assert carried > 0.8 * ratio * empty
 
 
@@ -51,9 +51,9 @@ def test_a_turn_in_place_takes_as_long_as_the_turn_speed_asks_and_arrives():
     q = geo.quat_mul(geo.axis_angle_quat([0, 0, 1], np.deg2rad(60)), rt._hand_quat())
     pos, _ = rt.robot.site_pose()
     ok, n = _decisions(rt, lambda: (rt.move_to_pose(pos, q), ""))
-    assert ok and n >= 60 / rt.cfg.turn_speed_deg
+    assert ok and n >= 60 / rt.cfg.motion.turn_speed_deg
     err = 2 * np.rad2deg(np.arccos(min(1.0, abs(float(np.dot(rt._hand_quat(), q))))))
-    assert err <= rt.cfg.turn_tolerance_deg
+    assert err <= rt.cfg.motion.turn_tolerance_deg
 
 
 def test_release_backs_the_hand_out_along_its_approach_axis():
@@ -69,13 +69,13 @@ def test_release_backs_the_hand_out_along_its_approach_axis():
     ok, reason = rt.open_gripper("target")
     moved = rt.robot.site_pose()[0] - start
     assert ok, reason
-    assert np.dot(moved, -approach) > 0.9 * rt.cfg.retreat_distance - rt.cfg.reach_tolerance
-    assert np.linalg.norm(moved) < rt.cfg.retreat_distance + 2 * rt.cfg.reach_tolerance
+    assert np.dot(moved, -approach) > 0.9 * rt.cfg.release.retreat_distance - rt.cfg.motion.reach_tolerance
+    assert np.linalg.norm(moved) < rt.cfg.release.retreat_distance + 2 * rt.cfg.motion.reach_tolerance
 
 
 def test_release_fails_when_the_object_rises_with_the_hand():
     rt = _runtime()
-    heights = iter([0.05, 0.05 + 2 * rt.cfg.lift_success])
+    heights = iter([0.05, 0.05 + 2 * rt.cfg.release.rise_limit])
     real = rt.object_xyz
     rt.object_xyz = lambda name: np.array([*real(name)[:2], next(heights)])
     ok, reason = rt.open_gripper("target")
@@ -91,7 +91,7 @@ def test_carries_run_with_the_noslip_pass_and_the_skills_without():
     rt.held = "target"
     seen.clear()
     rt.move_to("far")
-    assert seen == {rt.cfg.carry_noslip_iterations} and rt.cfg.carry_noslip_iterations > 0
+    assert seen == {rt.cfg.motion.carry_noslip_iterations} and rt.cfg.motion.carry_noslip_iterations > 0
     assert rt.model.opt.noslip_iterations == 0  # restored for the skill that follows
 
 
@@ -101,10 +101,10 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
     rt.policies = {"pickUp": Hold(close=True)}  # closes at once, far above the object
     outcome = rt.run_operator(("pickUp", "top", "target"))
     assert not outcome.success and outcome.reason == "closed on nothing"
-    assert outcome.decisions < rt.cfg.pick_steps  # ended by the monitor, not the step limit
+    assert outcome.decisions < rt.cfg.pick.steps  # ended by the monitor, not the step limit
     rt = _runtime()
     rt.policies = {"pickUp": Hold(close=True)}
-    rt.cfg.miss_patience = 0  # off: the step limit ends it
+    rt.cfg.pick.miss_patience = 0  # off: the step limit ends it
     outcome = rt.run_operator(("pickUp", "top", "target"))
     assert not outcome.success and outcome.reason == "step limit"
 
@@ -112,7 +112,7 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
 @pytest.mark.slow
 def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
     from vdemo.deploy import runtime
-    from vdemo.deploy.episode import ScriptedStandIn, run_episode
+    from vdemo.deploy.episode import make_policies, run_episode
 
     built = []
 
@@ -123,10 +123,10 @@ def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monke
 
     monkeypatch.setattr(runtime, "SkillAdapter", Recording)
     cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
-                                 "runtime.place_speed_scale=0.5"])
-    policies = {"pickUp": ScriptedStandIn("grasp", cfg, 0), "place": ScriptedStandIn("place", cfg, 0)}
+                                 "runtime.place.place_speed_scale=0.5"])
+    policies = make_policies(cfg, 0)
     result = run_episode(cfg, policies=policies)
-    r = cfg.runtime
+    r = load_config([]).env.action  # the packaged skills' training step limits
     assert ("grasp", r.max_translation, np.deg2rad(r.max_rotation_deg)) in built
     assert ("place", 0.5 * r.max_translation, np.deg2rad(0.5 * r.max_rotation_deg)) in built
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]

@@ -80,3 +80,28 @@ def test_policies_come_from_the_repository_whatever_the_folder_names(skills_copy
     assert set(policies) == {"pickUp", "place"} and all(isinstance(p, SkillController) for p in policies.values())
     cfg.policy = "scripted"
     assert all(isinstance(p, ScriptedStandIn) for p in make_policies(cfg, 0).values())
+
+
+def test_the_runtime_holds_no_value_a_skill_was_trained_with():
+    from vdemo.config import load_config
+    from vdemo.deploy_config import compose_deploy_config
+    from vdemo.training.run_folder import flat
+
+    runtime = {k.rsplit(".", 1)[-1] for k in flat(OmegaConf.to_container(compose_deploy_config([]).runtime))}
+    training = {k.rsplit(".", 1)[-1] for k in flat(OmegaConf.to_container(load_config([]), resolve=True))}
+    assert runtime & training == set()
+
+
+def test_a_skill_retrained_with_another_step_limit_is_deployed_with_it(skills_copy):
+    from vdemo.deploy.episode import make_policies
+    from vdemo.deploy_config import compose_deploy_config
+
+    path = skills_copy / "place" / "config.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    cfg["env"]["action"]["max_translation"] = 0.004
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    dcfg = compose_deploy_config(["task=pick_and_place", "policy=scripted", f"skills={skills_copy}"])
+    policies = make_policies(dcfg, 0)
+    assert policies["place"].max_t == 0.004 and policies["pickUp"].max_t == 0.005
+    domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
+    assert runtime(domain, repo).trained("place").env.action.max_translation == 0.004

@@ -24,43 +24,77 @@ POLICIES = ("skills", "scripted")
 
 
 @dataclass
-class RuntimeConfig:
+class PlanRuntimeConfig:
     replan: bool = MISSING
     max_replans: int = MISSING
-    control_timestep: float = MISSING
-    max_translation: float = MISSING
-    max_rotation_deg: float = MISSING
+
+
+@dataclass
+class MotionConfig:
     move_speed: float = MISSING
     carry_speed: float = MISSING
     carry_noslip_iterations: int = MISSING
     turn_speed_deg: float = MISSING
     turn_tolerance_deg: float = MISSING
-    grasp_yaw: str = MISSING
     reach_tolerance: float = MISSING
     approach_height: float = MISSING
-    approach_clearance: float = MISSING
     carry_height: float = MISSING
-    lift_height: float = MISSING
-    lift_success: float = MISSING
-    pick_steps: int = MISSING
+    carry_lift: float = MISSING
+    disposal_xy: list[float] = MISSING
+    home_xy: list[float] = MISSING
+
+
+@dataclass
+class PickConfig:
+    steps: int = MISSING
+    approach_clearance: float = MISSING
+    grasp_yaw: str = MISSING
+    miss_patience: int = MISSING
     side_descend_tilt_deg: float = MISSING
     top_close_centring: float = MISSING
     top_pick_holds_grip: bool = MISSING
-    miss_patience: int = MISSING
-    place_steps: int = MISSING
+
+
+@dataclass
+class PlaceConfig:
+    steps: int = MISSING
+    region: str = MISSING
+    drop_distance: float = MISSING
     place_speed_scale: float = MISSING
     place_holds_grip: bool = MISSING
-    release_decisions: int = MISSING
+
+
+@dataclass
+class ReleaseConfig:
+    decisions: int = MISSING
     retreat_distance: float = MISSING
-    release_patience: int = MISSING
-    drop_distance: float = MISSING
-    n_place: int = MISSING
-    place_region: str = MISSING
-    zone_radius: float = MISSING
-    zone_tolerance: float = MISSING
-    upright_max_deg: float = MISSING
-    disposal_xy: list[float] = MISSING
-    home_xy: list[float] = MISSING
+    rise_limit: float = MISSING
+
+
+@dataclass
+class RuntimeConfig:
+    """The runtime's own settings, per operator; a skill's training values come from the skill."""
+
+    plans: PlanRuntimeConfig = field(default_factory=PlanRuntimeConfig)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+    pick: PickConfig = field(default_factory=PickConfig)
+    place: PlaceConfig = field(default_factory=PlaceConfig)
+    release: ReleaseConfig = field(default_factory=ReleaseConfig)
+
+
+# Rules that override a policy decision, tuned on the Panda: debts of the transfer, each with
+# the failure it was added for (docs/results.md, "Deployment on the Panda"). Off values in brackets.
+ASSISTS = {
+    "pick.side_descend_tilt_deg": "the policy lowers the hand while still turning it; the Panda's long hand "
+                                  "lands on the object's top or knocks it over (0: off)",
+    "pick.top_close_centring": "the Panda's pads are 17 mm wide (training 22 mm): top grasps closed 11-12 mm "
+                               "off centre and the object pivoted out at place (0: off)",
+    "pick.top_pick_holds_grip": "the policy opened its grasp of the bottle's shoulder 5-8 decisions after "
+                                "closing (false: off)",
+    "place.place_speed_scale": "the full-speed descent tipped stem-held glasses out of the fingers (1: off)",
+    "place.place_holds_grip": "the place skill opened at once on side-held bottles tilted in the Panda's grasp; "
+                              "its C carries no task information in training (false: off)",
+}
 
 
 @dataclass
@@ -173,22 +207,20 @@ def _pair(cfg, key, ordered: bool):
 
 def validate_runtime(cfg: DictConfig) -> None:
     """``cfg``: a deploy config (its ``runtime`` and ``workspace`` blocks)."""
-    _positive(cfg, *(f"runtime.{k}" for k in (
-        "control_timestep", "max_translation", "max_rotation_deg", "move_speed", "carry_speed", "turn_speed_deg",
-        "turn_tolerance_deg", "reach_tolerance", "approach_height", "carry_height", "drop_distance",
-        "zone_radius", "upright_max_deg")))
-    _at_least(cfg, 0, *(f"runtime.{k}" for k in (
-        "max_replans", "carry_noslip_iterations", "approach_clearance", "lift_height", "lift_success",
-        "side_descend_tilt_deg", "top_close_centring", "miss_patience", "retreat_distance", "zone_tolerance")))
-    _at_least(cfg, 1, *(f"runtime.{k}" for k in ("pick_steps", "place_steps", "release_decisions",
-                                                  "release_patience", "n_place")))
-    _check(cfg, "runtime.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
-    _check(cfg, "runtime.side_descend_tilt_deg", lambda v: v <= 90, "must be <= 90")
-    _check(cfg, "runtime.upright_max_deg", lambda v: v <= 90, "must be <= 90")
-    _one_of(cfg, "runtime.grasp_yaw", ("clearance", "keep"))
-    _one_of(cfg, "runtime.place_region", ("box", "zone"))
-    _pair(cfg, "runtime.disposal_xy", ordered=False)
-    _pair(cfg, "runtime.home_xy", ordered=False)
+    r = "runtime"
+    _positive(cfg, *(f"{r}.motion.{k}" for k in ("move_speed", "carry_speed", "turn_speed_deg", "turn_tolerance_deg",
+                                                 "reach_tolerance", "approach_height", "carry_height")))
+    _positive(cfg, f"{r}.place.drop_distance")
+    _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
+              f"{r}.pick.approach_clearance", f"{r}.pick.side_descend_tilt_deg", f"{r}.pick.top_close_centring",
+              f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
+    _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")
+    _check(cfg, f"{r}.place.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
+    _check(cfg, f"{r}.pick.side_descend_tilt_deg", lambda v: v <= 90, "must be <= 90")
+    _one_of(cfg, f"{r}.pick.grasp_yaw", ("clearance", "keep"))
+    _one_of(cfg, f"{r}.place.region", ("box", "zone"))
+    _pair(cfg, f"{r}.motion.disposal_xy", ordered=False)
+    _pair(cfg, f"{r}.motion.home_xy", ordered=False)
     _pair(cfg, "workspace.x", ordered=True)
     _pair(cfg, "workspace.y", ordered=True)
     _positive(cfg, "workspace.cell")

@@ -31,12 +31,12 @@ from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
 
 from vdemo import storage
-from vdemo.envs.observations import Layout
+from vdemo.envs.observations import GRIP, MOVE, Layout
 
 FORMAT_VERSION = 1
 INFO, EPISODE = "info.json", "episode.json"
 STEP_KEYS = (
-    "observation", ("action", "move"), ("action", "grip"),
+    "observation", MOVE, GRIP,
     ("next", "observation"), ("next", "reward"), ("next", "done"),
     ("next", "terminated"), ("next", "truncated"), ("next", "success"),
 )

@@ -7,6 +7,7 @@ from torchrl.envs.utils import step_mdp
 from vdemo.collectors.demos import DemoDataset
 from vdemo.config import config_from_dict
 from vdemo.envs.make import make_env
+from vdemo.envs.observations import GRIP, MOVE
 
 
 def replay_episode(dataset: DemoDataset, index: int, *, on_step=None) -> dict:
@@ -19,8 +20,8 @@ def replay_episode(dataset: DemoDataset, index: int, *, on_step=None) -> dict:
     first_error = (td["observation"] - steps["observation"][0]).abs().max().item()
     n = 0
     for t in range(steps.batch_size[0]):
-        td.set(("action", "move"), steps["action", "move"][t])
-        td.set(("action", "grip"), steps["action", "grip"][t])
+        td.set(MOVE, steps[MOVE][t])
+        td.set(GRIP, steps[GRIP][t])
         td = env.step(td)
         n += 1
         if on_step is not None:

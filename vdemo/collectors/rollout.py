@@ -8,6 +8,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from vdemo.collectors.teleop import Operator, controller_to_action
+from vdemo.envs.observations import GRIP, MOVE, split_action
 
 
 def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, on_step=None) -> TensorDict:
@@ -24,8 +25,9 @@ def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, o
     while True:
         ctrl = operator(td["observation"].numpy(), td["target_pose"].numpy())
         a = torch.as_tensor(controller_to_action(ctrl, td["target_pose"].numpy(), max_t, max_r))
-        td.set(("action", "move"), a[:7])
-        td.set(("action", "grip"), a[7:])
+        move, grip = split_action(a)
+        td.set(MOVE, move)
+        td.set(GRIP, grip)
         td = env.step(td)
         steps.append(td.clone())
         if on_step is not None:

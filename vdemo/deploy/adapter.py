@@ -14,9 +14,8 @@ import mujoco
 import numpy as np
 
 from vdemo import geometry as geo
-from vdemo.config import GRASP_TYPES
 from vdemo.envs.base_task import process_action
-from vdemo.envs.observations import LAYOUTS
+from vdemo.envs.observations import LAYOUTS, observation_fields
 
 # a grasp whose centring cannot finish (an arm at its limits) closes as the policy asked
 MAX_CENTRING_DECISIONS = 10
@@ -87,20 +86,12 @@ class SkillAdapter:
 
     def observation(self) -> np.ndarray:
         pos, quat, lin, ang = self.object_state()
-        corners = geo.box_corners(pos, quat, self.half)
-        ee = self.frame.pos_in(self.robot.ee_point())
         hlin, hang = self.robot.hand_velocity()
-        fields = dict(object_quat=quat, object_linvel=lin, object_angvel=ang, ee_pos=ee,
-                      gripper_quat=geo.canonical(self.frame.quat_in(self.robot.train_frame_quat())),
-                      gripper_linvel=self.frame.vec_in(hlin), gripper_angvel=self.frame.vec_in(hang),
-                      grasped=[float(self.grasped())])
-        if self.layout.name == "grasp":
-            fields.update(corners_rel_ee=(corners - ee).reshape(-1), object_pos=pos,
-                          grasp_type=np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(self.grasp_type)])
-        else:
-            lowest = corners[np.argsort(corners[:, 2])[:4]]
-            fields.update(corners=corners.reshape(-1), base_to_zone=(self.zone - lowest).mean(axis=0), zone_pos=self.zone)
-        return self.layout.pack(fields)
+        return self.layout.pack(observation_fields(
+            self.layout, corners=geo.box_corners(pos, quat, self.half), object_pos=pos, object_quat=quat,
+            object_linvel=lin, object_angvel=ang, ee_pos=self.frame.pos_in(self.robot.ee_point()),
+            gripper_quat=self.frame.quat_in(self.robot.train_frame_quat()), gripper_linvel=self.frame.vec_in(hlin),
+            gripper_angvel=self.frame.vec_in(hang), grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone))
 
     def tilt_deg(self) -> float:
         """Angle of the fingers' pointing direction from straight down."""

@@ -20,11 +20,12 @@ from vdemo.skills.repository import build_domain
 
 
 class ScriptedStandIn:
-    """The scripted virtual operator as a policy: observation + target -> env action."""
+    """The scripted virtual operator as a policy: observation + target -> env action, within
+    the step limits ``action`` (a skill's ``env.action``: the skill it stands in for)."""
 
-    def __init__(self, task: str, dcfg, seed: int):
+    def __init__(self, task: str, action, seed: int):
         self.op = ScriptedOperator(task, seed=seed)
-        self.max_t, self.max_r = dcfg.runtime.max_translation, np.deg2rad(dcfg.runtime.max_rotation_deg)
+        self.max_t, self.max_r = action.max_translation, np.deg2rad(action.max_rotation_deg)
 
     def reset(self, observation, target_pose):
         self.op.reset(observation, target_pose)
@@ -46,7 +47,8 @@ def make_policies(dcfg, seed: int, repository=None) -> dict:
         if skill.kind != "learned":
             continue
         if dcfg.policy == "scripted":
-            policies[name] = ScriptedStandIn(STAND_IN_TASKS[skill.observation_layout], dcfg, seed)
+            policies[name] = ScriptedStandIn(STAND_IN_TASKS[skill.observation_layout], skill.training_config().env.action,
+                                             seed)
         elif dcfg.policy == "skills":
             policies[name] = SkillController(skill.folder)
         else:

@@ -19,6 +19,7 @@ from vdemo import geometry as geo
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
+from vdemo.envs.observations import base_centre, lifted, set_down, within_zone
 from vdemo.planning.abstraction import (
     BOX,
     DISPOSAL,
@@ -64,6 +65,7 @@ class Runtime:
         self.cfg, self.robot, self.model, self.data = dcfg, robot, model, data
         self.grid, self.objects, self.box_xy, self.policies = grid, objects, tuple(box_xy), policies
         self.repository, self.domain = repository, None
+        self._period = None
         self.robot_at = "home"
         self.held: str | None = None
         self.on_step = on_step
@@ -87,7 +89,7 @@ class Runtime:
             else:
                 table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
         scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,
-                      disposal_xy=tuple(self.cfg.disposal_xy), home_xy=tuple(self.cfg.home_xy))
+                      disposal_xy=tuple(self.cfg.motion.disposal_xy), home_xy=tuple(self.cfg.motion.home_xy))
         ab = abstract(scene, self.grid)
         for name, loc in placed.items():
             ab.facts.add(("at", name, loc))
@@ -98,7 +100,7 @@ class Runtime:
 
     # ---- motions ---------------------------------------------------------------------
     def _decide(self):
-        mujoco.mj_step(self.model, self.data, max(1, round(self.cfg.control_timestep / self.model.opt.timestep)))
+        mujoco.mj_step(self.model, self.data, max(1, round(self.control_timestep / self.model.opt.timestep)))
         if self.on_step is not None:
             self.on_step(self)
 
@@ -111,15 +113,15 @@ class Runtime:
         q0 = self._hand_quat()
         dist = float(np.linalg.norm(np.asarray(pos) - start))
         turn = _rotation_deg(q0, body_quat)
-        n = max(1, int(np.ceil(dist / (speed or self.cfg.move_speed))), int(np.ceil(turn / self.cfg.turn_speed_deg)))
+        n = max(1, int(np.ceil(dist / (speed or self.cfg.motion.move_speed))), int(np.ceil(turn / self.cfg.motion.turn_speed_deg)))
         for i in range(1, max(max_decisions, n) + 1):
             a = _min_jerk(min(i / n, 1.0))
             p = start + a * (np.asarray(pos) - start)
             q = _slerp(q0, np.asarray(body_quat), a)
-            self.robot.solve_ik(p, q, self.cfg.control_timestep)
+            self.robot.solve_ik(p, q, self.control_timestep)
             self._decide()
-            if (a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.reach_tolerance
-                    and _same_rotation(self._hand_quat(), body_quat, self.cfg.turn_tolerance_deg)):
+            if (a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.motion.reach_tolerance
+                    and _same_rotation(self._hand_quat(), body_quat, self.cfg.motion.turn_tolerance_deg)):
                 return True
         return False
 
@@ -129,10 +131,10 @@ class Runtime:
     def location_pose(self, loc: str):
         x, y = self.locations[loc]
         if loc == BOX:
-            return np.array([x, y, self.cfg.carry_height]), None
+            return np.array([x, y, self.cfg.motion.carry_height]), None
         if loc in ("box_approach", DISPOSAL):
-            return np.array([x, y, self.cfg.carry_height]), None
-        return np.array([x, y, self.cfg.approach_height]), self.down_quat()
+            return np.array([x, y, self.cfg.motion.carry_height]), None
+        return np.array([x, y, self.cfg.motion.approach_height]), self.down_quat()
 
     # ---- operators -------------------------------------------------------------------
     def run_operator(self, step: tuple) -> OperatorOutcome:
@@ -175,6 +177,23 @@ class Runtime:
         params = [v.lstrip("?") for v, _ in skill.operator.parameters]
         return lambda *args: getattr(self, run)(name, **dict(zip(params, args)))
 
+    def trained(self, op: str):
+        """The training config of operator ``op``'s learned skill: its M_P, M_theta, decision
+        period and success thresholds are the runtime's for that skill."""
+        return self.repository.skills[op].training_config()
+
+    @property
+    def control_timestep(self) -> float:
+        """The decision period of the learned skills (they must agree); the runtime's own
+        motions decide at the same rate."""
+        if self._period is None:
+            learned = {n: s for n, s in self.repository.skills.items() if s.kind == "learned" and s.trained}
+            periods = {n: self.trained(n).env.physics.control_timestep for n in learned}
+            if len(set(periods.values())) != 1:
+                raise ExecutionError(f"the learned skills decide at different periods {periods}; the runtime needs one")
+            self._period = next(iter(periods.values()))
+        return self._period
+
     def move_to(self, loc2: str):
         """The ``move`` primitive: to ``loc2``'s approach pose (lifting first when holding)."""
         # MuJoCo's soft friction lets a held object creep along the pads under its weight (a
@@ -183,7 +202,7 @@ class Runtime:
         # in: with noslip, place tips a cylinder that can no longer slide up in the fingers.
         saved = self.model.opt.noslip_iterations
         if self.held is not None:
-            self.model.opt.noslip_iterations = self.cfg.carry_noslip_iterations
+            self.model.opt.noslip_iterations = self.cfg.motion.carry_noslip_iterations
         try:
             return self._move(loc2)
         finally:
@@ -192,11 +211,11 @@ class Runtime:
     def _move(self, loc2: str):
         # a held object is carried slower: a glass held by its stem sits on its grasp like an
         # inverted pendulum, and the carry's accelerations tip it out of the fingers
-        speed = self.cfg.move_speed if self.held is None else self.cfg.carry_speed
+        speed = self.cfg.motion.move_speed if self.held is None else self.cfg.motion.carry_speed
         if self.held is not None:  # lift before carrying (docs/paper.md: 0.2 m)
             pos, _ = self.robot.site_pose()
             keep = self._hand_quat()
-            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.lift_height)]), keep, speed=speed)
+            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.motion.carry_lift)]), keep, speed=speed)
         pos, quat = self.location_pose(loc2)
         if quat is None:
             quat = self._hand_quat()
@@ -229,27 +248,28 @@ class Runtime:
     def run_grasp_skill(self, op: str, *, mode: str, obj: str, **_):
         """A learned skill of the grasp layout (``pickUp(mode, obj)``): grasp ``obj`` the
         ``mode`` way and lift it."""
-        spec = self.objects[obj]
+        spec, trained = self.objects[obj], self.trained(op)
         z0 = self.object_xyz(obj)[2]
         # as in training, the hand starts clear above the object's top (spawn >= 0.15 m over
         # objects <= 0.14 m): a 0.2 m bottle would otherwise start between the fingers
         pos, _ = self.robot.site_pose()
-        clear = z0 + spec.half_extents[2] + self.cfg.approach_clearance
+        clear = z0 + spec.half_extents[2] + self.cfg.pick.approach_clearance
         quat = self._top_grasp_quat(obj) if mode == "top" else self._hand_quat()
         if pos[2] < clear or not _same_rotation(quat, self._hand_quat()):
             self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], clear)]), quat)
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
-                               max_translation=self.cfg.max_translation, max_rotation_deg=self.cfg.max_rotation_deg,
-                               control_timestep=self.cfg.control_timestep,
-                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.side_descend_tilt_deg,
-                               close_centring=self.cfg.top_close_centring if mode == "top" else 0.0,
-                               hold_when_grasped=mode == "top" and self.cfg.top_pick_holds_grip)
+                               max_translation=trained.env.action.max_translation,
+                               max_rotation_deg=trained.env.action.max_rotation_deg,
+                               control_timestep=trained.env.physics.control_timestep,
+                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.pick.side_descend_tilt_deg,
+                               close_centring=self.cfg.pick.top_close_centring if mode == "top" else 0.0,
+                               hold_when_grasped=mode == "top" and self.cfg.pick.top_pick_holds_grip)
 
         missed = [0]
 
         def done(a):
-            if a.grasped() and self.object_xyz(obj)[2] - z0 >= self.cfg.lift_success:
+            if a.grasped() and lifted(self.object_xyz(obj)[2], z0, trained.task):  # success as in training
                 return True, ""
             if self.object_xyz(obj)[2] < geo.OFF_TABLE_Z:
                 return False, "object fell off the table"
@@ -258,11 +278,11 @@ class Runtime:
             # objects' side grasps), often knocking the object over; end early, so that a
             # replan can retry from the approach pose while the object still stands
             missed[0] = missed[0] + 1 if a.closing and not any(a.robot.pad_contacts(a.geoms)) else 0
-            if self.cfg.miss_patience and missed[0] >= self.cfg.miss_patience:
+            if self.cfg.pick.miss_patience and missed[0] >= self.cfg.pick.miss_patience:
                 return False, "closed on nothing"
             return None
 
-        ok, reason = self._run_policy(op, adapter, done, self.cfg.pick_steps)
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.pick.steps)
         if ok:
             self.held = obj
         return ok, reason
@@ -271,10 +291,10 @@ class Runtime:
         """The hand turned about the vertical so that its open footprint clears the objects
         around ``obj`` (``grasp_yaw=clearance``); ``keep``: the current orientation."""
         q = self._hand_quat()
-        if self.cfg.grasp_yaw == "keep":
+        if self.cfg.pick.grasp_yaw == "keep":
             return q
-        if self.cfg.grasp_yaw != "clearance":
-            raise ValueError(f"runtime.grasp_yaw={self.cfg.grasp_yaw!r}: choose 'clearance' or 'keep'")
+        if self.cfg.pick.grasp_yaw != "clearance":
+            raise ValueError(f"runtime.pick.grasp_yaw={self.cfg.pick.grasp_yaw!r}: choose 'clearance' or 'keep'")
         centre = self.object_xyz(obj)
         neighbours = []
         for name, spec in self.objects.items():
@@ -288,56 +308,54 @@ class Runtime:
     def run_place_skill(self, op: str, *, obj: str, loc2: str, **_):
         """A learned skill of the place layout (``place(obj, loc1, loc2)``): set the held
         ``obj`` down upright at ``loc2``."""
-        spec = self.objects[obj]
+        spec, trained = self.objects[obj], self.trained(op)
+        task = trained.task
         zone = np.array([*self.locations[loc2], box_floor_height()])
         # place runs at place_speed_scale of the training step limits (M_P, M_theta): a glass
         # held by its stem tips out of the fingers under the full-speed descent, as in a carry
-        slow = self.cfg.place_speed_scale
+        slow = self.cfg.place.place_speed_scale
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="place", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=self._frame(zone[:2]),
-                               max_translation=slow * self.cfg.max_translation,
-                               max_rotation_deg=slow * self.cfg.max_rotation_deg,
-                               control_timestep=self.cfg.control_timestep)
+                               max_translation=slow * trained.env.action.max_translation,
+                               max_rotation_deg=slow * trained.env.action.max_rotation_deg,
+                               control_timestep=trained.env.physics.control_timestep)
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
 
         def left_hand() -> bool:
             """G can drop while the object still moves with the hand (one pad touching)."""
             offset = self.object_xyz(obj) - self.robot.ee_point()
-            return bool(np.linalg.norm(offset - grip_offset) > self.cfg.drop_distance)
+            return bool(np.linalg.norm(offset - grip_offset) > self.cfg.place.drop_distance)
 
         def done(a):
-            corners = a.corners()
-            base = corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
-            d = base - a.zone
+            d = base_centre(a.corners()) - a.zone
             axis = geo.quat_to_mat(a.object_state()[1])[:, 2]
-            upright = np.rad2deg(geo.tilt_from(axis, np.array([0, 0, 1.0]))) <= self.cfg.upright_max_deg
-            inside = self._in_place_region(obj, d) and abs(d[2]) <= self.cfg.zone_tolerance and upright
+            inside = self._in_place_region(obj, d, task.zone_radius) and set_down(d, axis, task)
             count[0] = count[0] + 1 if inside else 0
-            if count[0] >= self.cfg.n_place:
+            if count[0] >= task.n_place:
                 return True, ""
             lost[0] = 0 if (a.grasped() or inside) else lost[0] + 1
             # as in training, G lost for a few decisions; and the object has left the hand
-            if lost[0] >= self.cfg.release_patience and left_hand():
+            if lost[0] >= trained.env.grasp_signal.release_patience and left_hand():
                 return False, "dropped"
             return None
 
         # in training any opening during place ends the episode as a failure, so the place
         # skill's grip output carries no task information; the plan's release opens the hand
-        ok, reason = self._run_policy(op, adapter, done, self.cfg.place_steps, hold_grip=self.cfg.place_holds_grip)
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.place.steps, hold_grip=self.cfg.place.place_holds_grip)
         self.robot_at = loc2 if ok else self.robot_at
         if reason == "dropped":  # out of the hand: a replan reads where it lies
             self.held = None
         return ok, reason
 
-    def _in_place_region(self, obj: str, base_to_zone: np.ndarray) -> bool:
-        """``place_region=zone``: the base centre within ``zone_radius`` of the zone centre, as in
-        training; ``box``: the object wholly inside the box's floor area, which is what the
+    def _in_place_region(self, obj: str, base_to_zone: np.ndarray, zone_radius: float) -> bool:
+        """``place.region=zone``: the base centre within the skill's ``zone_radius`` of the zone
+        centre, as in training; ``box``: the object wholly inside the box's floor area, which is what the
         operator's effect ``(at ?o box)`` asks for."""
-        if self.cfg.place_region == "zone":
-            return bool(np.linalg.norm(base_to_zone[:2]) <= self.cfg.zone_radius)
-        if self.cfg.place_region != "box":
-            raise ValueError(f"runtime.place_region={self.cfg.place_region!r}: choose 'box' or 'zone'")
+        if self.cfg.place.region == "zone":
+            return within_zone(base_to_zone, zone_radius)
+        if self.cfg.place.region != "box":
+            raise ValueError(f"runtime.place.region={self.cfg.place.region!r}: choose 'box' or 'zone'")
         room = np.asarray(BOX_INNER) - max(self.objects[obj].half_extents[:2])
         return bool(np.all(np.abs(self.object_xyz(obj)[:2] - np.asarray(self.box_xy)) <= room))
 
@@ -346,15 +364,15 @@ class Runtime:
         (straight up for a top grasp): lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
         the object rose with the hand."""
         self.robot.command_gripper(False)
-        for _ in range(self.cfg.release_decisions):
+        for _ in range(self.cfg.release.decisions):
             self._decide()
         self.held = None
         z0 = self.object_xyz(obj)[2]
         pos, _ = self.robot.site_pose()
         keep = self._hand_quat()
         approach = -geo.quat_to_mat(self.robot.train_frame_quat())[:, 2]
-        self.move_to_pose(pos - self.cfg.retreat_distance * approach, keep, max_decisions=40)
-        if self.object_xyz(obj)[2] - z0 > self.cfg.lift_success:
+        self.move_to_pose(pos - self.cfg.release.retreat_distance * approach, keep, max_decisions=40)
+        if self.object_xyz(obj)[2] - z0 > self.cfg.release.rise_limit:
             return False, "object rose with the hand"
         return True, ""
 
@@ -380,7 +398,7 @@ class Runtime:
     def execute(self, domain, tasks: list, planner: Planner | None = None) -> EpisodeResult:
         self.domain = domain
         planner = planner or Planner(domain)
-        retries = self.cfg.max_replans if self.cfg.replan else 0
+        retries = self.cfg.plans.max_replans if self.cfg.plans.replan else 0
         result = None
         for attempt in range(retries + 1):
             ab = self.sense()

@@ -126,17 +126,14 @@ class GripperTask(base.Task):
     def get_reward(self, physics):
         return self._reward
 
-    def gripper_fields(self, physics, grasped: bool) -> dict:
-        lin, ang = physics.gripper_velocity()
-        return dict(
-            ee_pos=physics.ee_pos(), gripper_quat=geo.canonical(physics.gripper_quat()),
-            gripper_linvel=lin, gripper_angvel=ang, grasped=[float(grasped)],
-        )
-
-    def object_fields(self, physics) -> dict:
-        _, quat = physics.object_pose()
+    def scene_quantities(self, physics, grasped: bool) -> dict:
+        """What ``observations.observation_fields`` needs, read from the training physics."""
+        pos, quat = physics.object_pose()
         lin, ang = physics.object_velocity()
-        return dict(object_quat=geo.canonical(quat), object_linvel=lin, object_angvel=ang)
+        glin, gang = physics.gripper_velocity()
+        return dict(corners=physics.object_corners(), object_pos=pos, object_quat=quat, object_linvel=lin,
+                    object_angvel=ang, ee_pos=physics.ee_pos(), gripper_quat=physics.gripper_quat(),
+                    gripper_linvel=glin, gripper_angvel=gang, grasped=grasped)
 
     def observation_fields(self, physics) -> dict:
         raise NotImplementedError

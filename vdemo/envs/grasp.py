@@ -12,13 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 from vdemo import geometry as geo
-from vdemo.config import GRASP_TYPES
 from vdemo.envs.base_task import GripperTask
-from vdemo.envs.observations import GRASP_LAYOUT
+from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
-ONE_HOT = {t: np.eye(len(GRASP_TYPES))[i] for i, t in enumerate(GRASP_TYPES)}
 
 
 class GraspTask(GripperTask):
@@ -73,20 +71,11 @@ class GraspTask(GripperTask):
             self.grasped = True
             self._reward += t.reward_grasp
         self._lost = 0 if valid else self._lost + 1
-        lifted = physics.object_pose()[0][2] - self.start_height >= t.lift_height
-        if valid and lifted:
+        if valid and lifted(physics.object_pose()[0][2], self.start_height, t):
             self.success = True
             self._reward += t.reward_lift
         else:
             self.check_failure(physics, contacts, released=self.grasped and self._lost >= sig.release_patience)
 
     def observation_fields(self, physics):
-        ee = physics.ee_pos()
-        pos, _ = physics.object_pose()
-        fields = dict(
-            corners_rel_ee=(physics.object_corners() - ee).reshape(-1), object_pos=pos,
-            grasp_type=ONE_HOT[self.grasp_type],
-        )
-        fields.update(self.object_fields(physics))
-        fields.update(self.gripper_fields(physics, self.g_signal))
-        return fields
+        return observation_fields(self.layout, **self.scene_quantities(physics, self.g_signal), grasp_type=self.grasp_type)

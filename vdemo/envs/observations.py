@@ -1,8 +1,11 @@
-"""Observation layouts: the one place where field names, sizes and order are defined.
+"""Observation and action layouts, and the observation fields and success tests both worlds
+compute: the one place where field names, sizes, order and meaning are defined.
 
-Tasks build observations with ``Layout.pack`` from a dict of named fields, and anything
-that reads an observation (scripted operator, adapters, datasets) uses ``Layout.unpack``
-or ``Layout.slice``, so the order cannot drift between producer and consumer.
+The training tasks and the deployment adapter read their own scene (a dm_control physics,
+an arm in a tabletop scene, in a skill frame) and hand the same quantities to
+``observation_fields`` and to the success tests below; anything that reads an observation
+(scripted operator, adapters, datasets) uses ``Layout.unpack`` or ``Layout.slice``, so the
+order cannot drift between producer and consumer.
 """
 
 from __future__ import annotations
@@ -10,6 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from vdemo import geometry as geo
+from vdemo.config import GRASP_TYPES
 
 
 @dataclass(frozen=True)
@@ -94,3 +100,63 @@ PLACE_LAYOUT = Layout(
 )
 
 LAYOUTS = {"grasp": GRASP_LAYOUT, "place": PLACE_LAYOUT}
+
+# The action both worlds take: dP (3) + dq (4) as one continuous "move", and the grip C. The
+# policy writes them under these TensorDict keys; the env action is their concatenation.
+ACTION_LAYOUT = Layout("action", (("move", 7), ("grip", 1)))
+MOVE, GRIP = ("action", "move"), ("action", "grip")
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def split_action(action) -> tuple:
+    """(move, grip) parts of an 8-number env action."""
+    return action[..., ACTION_LAYOUT.slice("move")], action[..., ACTION_LAYOUT.slice("grip")]
+
+
+def grasp_type_one_hot(grasp_type: str) -> np.ndarray:
+    return np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(grasp_type)]
+
+
+def base_centre(corners: np.ndarray) -> np.ndarray:
+    """Mean of the object's 4 lowest bounding-box corners: its base on the table."""
+    return corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
+
+
+def base_to_zone(corners: np.ndarray, zone: np.ndarray) -> np.ndarray:
+    """Mean of the vectors from the 4 lowest corners to the zone centre (the authors' field)."""
+    lowest = corners[np.argsort(corners[:, 2])[:4]]
+    return (zone - lowest).mean(axis=0)
+
+
+def observation_fields(layout: Layout, *, corners, object_pos, object_quat, object_linvel, object_angvel, ee_pos,
+                       gripper_quat, gripper_linvel, gripper_angvel, grasped: bool, grasp_type=None, zone=None) -> dict:
+    """Every field of ``layout`` from one world's scene quantities (all in that world's frame;
+    quaternions as read, made canonical here)."""
+    fields = dict(object_quat=geo.canonical(object_quat), object_linvel=object_linvel, object_angvel=object_angvel,
+                  ee_pos=ee_pos, gripper_quat=geo.canonical(gripper_quat), gripper_linvel=gripper_linvel,
+                  gripper_angvel=gripper_angvel, grasped=[float(grasped)])
+    if layout.name == "grasp":
+        fields.update(corners_rel_ee=(corners - ee_pos).reshape(-1), object_pos=object_pos,
+                      grasp_type=grasp_type_one_hot(grasp_type))
+    elif layout.name == "place":
+        fields.update(corners=corners.reshape(-1), base_to_zone=base_to_zone(corners, zone), zone_pos=zone)
+    else:
+        raise KeyError(f"no observation fields for layout {layout.name!r}")
+    return fields
+
+
+def lifted(height: float, start_height: float, task) -> bool:
+    """Grasp success height: the object ``task.lift_height`` above its start."""
+    return height - start_height >= task.lift_height
+
+
+def set_down(base_minus_zone: np.ndarray, object_axis: np.ndarray, task) -> bool:
+    """Place: the base at the zone's height (``zone_tolerance``) and the object upright
+    (``upright_max_deg``); where in the plane counts is the caller's (``within_zone``)."""
+    upright = np.rad2deg(geo.tilt_from(object_axis, UP)) <= task.upright_max_deg
+    return bool(abs(base_minus_zone[2]) <= task.zone_tolerance and upright)
+
+
+def within_zone(base_minus_zone: np.ndarray, zone_radius: float) -> bool:
+    """Place, in the plane: the base centre within ``zone_radius`` of the zone centre."""
+    return bool(np.linalg.norm(base_minus_zone[:2]) <= zone_radius)

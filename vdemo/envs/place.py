@@ -22,10 +22,9 @@ from vdemo import geometry as geo
 from vdemo.config import repo_path
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.grasp_states import load_grasp_states
-from vdemo.envs.observations import PLACE_LAYOUT
+from vdemo.envs.observations import PLACE_LAYOUT, base_centre, observation_fields, set_down, within_zone
 from vdemo.robots.floating_gripper import PAD_CENTER_Z
 
-UP = np.array([0.0, 0.0, 1.0])
 SETTLE_STEPS = 20  # physics steps for the held object to settle into the pads
 
 
@@ -82,14 +81,11 @@ class PlaceTask(GripperTask):
 
     @staticmethod
     def base_center(physics) -> np.ndarray:
-        corners = physics.object_corners()
-        return corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
+        return base_centre(physics.object_corners())
 
     def in_zone(self, physics) -> bool:
-        t = self.cfg.task
         d = self.base_center(physics) - physics.zone_pos()
-        upright = np.rad2deg(geo.tilt_from(physics.object_axis(), UP)) <= t.upright_max_deg
-        return bool(np.linalg.norm(d[:2]) <= t.zone_radius and abs(d[2]) <= t.zone_tolerance and upright)
+        return within_zone(d, self.cfg.task.zone_radius) and set_down(d, physics.object_axis(), self.cfg.task)
 
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal
@@ -111,13 +107,7 @@ class PlaceTask(GripperTask):
                            object_hit=contacts["object_table"] and not placed)
 
     def observation_fields(self, physics):
-        corners = physics.object_corners()
-        zone = physics.zone_pos()
-        lowest = corners[np.argsort(corners[:, 2])[:4]]
-        fields = dict(corners=corners.reshape(-1), base_to_zone=(zone - lowest).mean(axis=0), zone_pos=zone)
-        fields.update(self.object_fields(physics))
-        fields.update(self.gripper_fields(physics, self.g_signal))
-        return fields
+        return observation_fields(self.layout, **self.scene_quantities(physics, self.g_signal), zone=physics.zone_pos())
 
 
 def physics_lowest(obj_pos, obj_quat, rec) -> float:

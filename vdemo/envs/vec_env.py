@@ -15,6 +15,8 @@ from tensordict import TensorDict
 from torchrl.data import Binary, Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from vdemo.envs.observations import GRIP, MOVE
+
 
 def make_specs(obs_size: int, batch: tuple[int, ...]):
     """(observation, action, reward, done) specs shared by the single and batched envs."""
@@ -80,9 +82,7 @@ class VdemoVecEnv(EnvBase):
 
     def _step(self, tensordict):
         k = self.batch_size[0]
-        actions = torch.cat(
-            [tensordict["action", "move"], tensordict["action", "grip"]], dim=-1
-        ).numpy()
+        actions = torch.cat([tensordict[MOVE], tensordict[GRIP]], dim=-1).numpy()
         reward = np.zeros((k, 1), np.float32)
         terminated = np.zeros((k, 1), bool)
         truncated = np.zeros((k, 1), bool)

@@ -12,7 +12,7 @@ import math
 import torch
 from torchrl.envs.transforms import Transform
 
-MOVE = ("action", "move")
+from vdemo.envs.observations import MOVE
 
 
 def move_affine(max_translation: float, max_rotation_deg: float) -> tuple[torch.Tensor, torch.Tensor]:

@@ -19,7 +19,7 @@ from tensordict.nn import CompositeDistribution, TensorDictModule
 from torch import nn
 from torchrl.modules import MLP, ProbabilisticActor, ValueOperator
 
-MOVE, GRIP = ("action", "move"), ("action", "grip")
+from vdemo.envs.observations import GRIP, MOVE
 
 
 class RunningNorm(nn.Module):

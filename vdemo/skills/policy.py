@@ -13,6 +13,7 @@ from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, config_from_dict
+from vdemo.envs.observations import GRIP, MOVE
 from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
 from vdemo.objectives.routing import GraspTypeRouter
@@ -80,5 +81,5 @@ class SkillController:
         td = TensorDict({"observation": torch.as_tensor(observation).float()}, [])
         with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
             td = self.actor(td)
-        move = policy_to_env(td["action", "move"], self.scale, self.offset)
-        return torch.cat([move, td["action", "grip"]]).numpy()
+        move = policy_to_env(td[MOVE], self.scale, self.offset)
+        return torch.cat([move, td[GRIP]]).numpy()

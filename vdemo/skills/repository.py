@@ -17,6 +17,7 @@ names start with a dot (a packaging run's temporary copy) are skipped.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
 import re
@@ -26,7 +27,7 @@ from pathlib import Path
 import yaml
 from omegaconf import OmegaConf
 
-from vdemo.config import CONF_DIR, repo_path
+from vdemo.config import CONF_DIR, config_from_dict, repo_path
 from vdemo.envs.observations import LAYOUTS
 from vdemo.planning import primitives
 from vdemo.planning.domain import (
@@ -56,6 +57,15 @@ class Skill:
     observation_layout: str | None = None
     artifacts: dict[str, Path] = field(default_factory=dict)
 
+    def training_config(self):
+        """The config a learned skill was trained with (its ``config.yaml``): the one source of
+        the values deployment must share with training (M_P, M_theta, the decision period,
+        its success thresholds)."""
+        if self.kind != "learned" or "config" not in self.artifacts:
+            raise DomainError(str(self.folder / SPEC), "implementation.artifacts.config", "the skill has no training config")
+        path = self.artifacts["config"]
+        return _training_config(str(path), path.stat().st_mtime_ns)
+
     def resolve_callable(self):
         """The primitive's function, imported now (never when the repository loads)."""
         module, _, attr = self.callable.partition(":")
@@ -66,6 +76,11 @@ class Skill:
         if not callable(fn):
             raise DomainError(str(self.folder / SPEC), "implementation.callable", f"{self.callable!r} is not callable")
         return fn
+
+
+@functools.lru_cache(maxsize=32)
+def _training_config(path: str, mtime_ns: int):
+    return config_from_dict(yaml.safe_load(Path(path).read_text()))
 
 
 def artifact_path(folder: Path, relative, src: str, field: str) -> Path:
