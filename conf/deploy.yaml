@@ -2,6 +2,7 @@
 defaults:
   - deploy_schema
   - robot: panda
+  - workspace: table
   - task: pick_and_place      # pick_and_place | clear_and_place (its HTN domain)
   - _self_
 
@@ -32,8 +33,6 @@ runtime:
     approach_height: 0.2      # pre-grasp hover above the table (training spawn: 0.15-0.38)
     carry_height: 0.25
     carry_lift: 0.2           # docs/paper.md: lift to 0.2 m before carrying
-    disposal_xy: [0.35, -0.6] # off the table: dropped obstacles fall to the floor
-    home_xy: [0.55, 0.0]
   pick:                       # learned skills of the grasp layout (pickUp)
     steps: 400
     approach_clearance: 0.08  # pickUp starts at least this far above the object's top
@@ -52,9 +51,3 @@ runtime:
     decisions: 10
     retreat_distance: 0.08    # release backs the hand out this far along its approach axis
     rise_limit: 0.026         # release fails if the object rose this far with the hand
-workspace:
-  x: [0.425, 0.651]           # authors' x 0.125-0.351 m, from a workspace origin 0.3 m ahead of the base
-  y: [-0.2, 0.2]
-  cell: 0.04
-  object_spacing: 0.1         # docs/paper.md: objects 0.1 m apart, 0.15 m from the box
-  box_spacing: 0.15

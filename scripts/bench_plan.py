@@ -34,7 +34,7 @@ def main(argv: list[str]) -> None:
     cases += [(f"clear-and-place, {n} obstacles", ["domain=clear_and_place", f"problem.obstacles={n}"]) for n in range(1, 6)]
     cases.append(("stress: 30 obstacles, 12x16 grid", [
         "domain=clear_and_place", "problem.obstacles=30",
-        "problem.grid.x=[0.125,0.605]", "problem.grid.y=[-0.32,0.32]"]))
+        "workspace.x=[0.425,0.905]", "workspace.y=[-0.32,0.32]"]))
     print(f"{'case':36s} {'mean ms':>8s} {'max ms':>8s} {'steps':>6s}")
     for name, overrides in cases:
         mean, worst, steps = time_case(overrides, seeds)

@@ -55,3 +55,23 @@ def test_planning_imports_neither_mujoco_nor_torch():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_the_planner_and_the_deployment_sample_one_table():
+    import numpy as np
+
+    from vdemo.deploy.episode import sample_layout
+    from vdemo.deploy_config import compose_deploy_config, compose_plan_config
+    from vdemo.planning.session import setup_from_config
+    from vdemo.skills.repository import build_domain
+
+    for task, extra in (("pick_and_place", ["problem.object=cube"]), ("clear_and_place", ["problem.obstacles=4"])):
+        plan_cfg = compose_plan_config([f"domain={task}", "seed=3", *extra])
+        setup = setup_from_config(plan_cfg, build_domain(plan_cfg.domain, plan_cfg.skills)[0])
+        dcfg = compose_deploy_config([f"task={task}", "seed=3", "object=cube", "obstacles=4"])
+        layout, box_xy, grid = sample_layout(dcfg, np.random.default_rng(3))
+        deployed = sorted(grid.symbol(*grid.index(*xy)) for _, xy in layout.values())
+        assert deployed == sorted(setup.abstraction.cells.values()) and len(deployed) == (1 if task == "pick_and_place" else 5)
+        assert setup.abstraction.locations["box"] == tuple(box_xy)
+        assert setup.abstraction.locations["home"] == tuple(dcfg.workspace.home_xy)
+        assert grid == type(grid).from_workspace(plan_cfg.workspace)

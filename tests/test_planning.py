@@ -12,7 +12,7 @@ from vdemo.planning.planner import NoPlan, Planner, PlanningLimit, Problem
 from vdemo.planning.problems import make_problem
 from vdemo.skills.repository import SkillRepository, build_domain, load_domain
 
-GRID = Grid()  # authors' 0.04 m grid: 6 rows x 10 columns
+GRID = Grid(x=(0.125, 0.351), y=(-0.2, 0.2))  # authors' 0.04 m grid and frame: 6 rows x 10 columns
 
 
 @pytest.fixture(scope="module")

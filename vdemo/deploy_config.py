@@ -40,8 +40,6 @@ class MotionConfig:
     approach_height: float = MISSING
     carry_height: float = MISSING
     carry_lift: float = MISSING
-    disposal_xy: list[float] = MISSING
-    home_xy: list[float] = MISSING
 
 
 @dataclass
@@ -99,11 +97,17 @@ ASSISTS = {
 
 @dataclass
 class WorkspaceConfig:
+    """The table (``conf/workspace``): one grid and one frame for planning and deployment."""
+
     x: list[float] = MISSING
     y: list[float] = MISSING
     cell: float = MISSING
+    corridor: int | None = MISSING
+    corridor_width: int = MISSING
     object_spacing: float = MISSING
     box_spacing: float = MISSING
+    home_xy: list[float] = MISSING
+    disposal_xy: list[float] = MISSING
 
 
 @dataclass
@@ -138,20 +142,10 @@ class EvaluateTasksConfig(DeployConfig):
 
 
 @dataclass
-class GridConfig:
-    cell: float = MISSING
-    x: list[float] = MISSING
-    y: list[float] = MISSING
-    corridor: int | None = MISSING
-    corridor_width: int = MISSING
-
-
-@dataclass
 class ProblemConfig:
     object: str = MISSING
     mode: str = MISSING
     obstacles: int = MISSING
-    grid: GridConfig = field(default_factory=GridConfig)
 
 
 @dataclass
@@ -165,6 +159,7 @@ class PlanConfig:
     domain: Any = MISSING
     seed: int = MISSING
     skills: str = MISSING
+    workspace: WorkspaceConfig = field(default_factory=WorkspaceConfig)
     problem: ProblemConfig = field(default_factory=ProblemConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
 
@@ -219,12 +214,19 @@ def validate_runtime(cfg: DictConfig) -> None:
     _check(cfg, f"{r}.pick.side_descend_tilt_deg", lambda v: v <= 90, "must be <= 90")
     _one_of(cfg, f"{r}.pick.grasp_yaw", ("clearance", "keep"))
     _one_of(cfg, f"{r}.place.region", ("box", "zone"))
-    _pair(cfg, f"{r}.motion.disposal_xy", ordered=False)
-    _pair(cfg, f"{r}.motion.home_xy", ordered=False)
+    validate_workspace(cfg)
+
+
+def validate_workspace(cfg: DictConfig) -> None:
     _pair(cfg, "workspace.x", ordered=True)
     _pair(cfg, "workspace.y", ordered=True)
+    _pair(cfg, "workspace.home_xy", ordered=False)
+    _pair(cfg, "workspace.disposal_xy", ordered=False)
     _positive(cfg, "workspace.cell")
     _at_least(cfg, 0, "workspace.object_spacing", "workspace.box_spacing")
+    _at_least(cfg, 1, "workspace.corridor_width")
+    if cfg.workspace.corridor is not None:
+        _at_least(cfg, 1, "workspace.corridor")
 
 
 def validate_deploy(cfg: DictConfig) -> None:
@@ -252,12 +254,8 @@ def validate_plan(cfg: DictConfig) -> None:
     _one_of(cfg, "problem.object", OBJECTS)
     _one_of(cfg, "problem.mode", MODES)
     _at_least(cfg, 0, "problem.obstacles")
-    _pair(cfg, "problem.grid.x", ordered=True)
-    _pair(cfg, "problem.grid.y", ordered=True)
-    _positive(cfg, "problem.grid.cell")
-    _at_least(cfg, 1, "problem.grid.corridor_width", "planner.max_depth", "planner.max_expansions")
-    if cfg.problem.grid.corridor is not None:
-        _at_least(cfg, 1, "problem.grid.corridor")
+    _at_least(cfg, 1, "planner.max_depth", "planner.max_expansions")
+    validate_workspace(cfg)
 
 
 def compose_deploy_family(name: str, overrides: list[str] | None = None) -> DictConfig:

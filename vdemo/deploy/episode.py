@@ -15,6 +15,7 @@ from vdemo.deploy.runtime import Runtime
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.abstraction import BOX, Grid
+from vdemo.planning.problems import clear_and_place_scene, pick_and_place_scene
 from vdemo.skills.policy import SkillController
 from vdemo.skills.repository import build_domain
 
@@ -60,23 +61,15 @@ def sample_layout(dcfg, rng):
     """Object name -> (ObjectSpec, xy) and the box xy, per the task's placement rules."""
     world = load_config([]).env.world
     ws = dcfg.workspace
-    grid = Grid(cell=ws.cell, x=tuple(ws.x), y=tuple(ws.y))
+    grid = Grid.from_workspace(ws)
     if dcfg.task.name == "pick_and_place":
-        for _ in range(1000):
-            side = rng.choice([-1.0, 1.0])
-            oxy = (rng.uniform(ws.x[0] + 0.03, ws.x[1] - 0.03), side * rng.uniform(0.05, ws.y[1] - 0.03))
-            bxy = (rng.uniform(ws.x[0] + 0.05, ws.x[1] - 0.05), -side * rng.uniform(0.12, ws.y[1] + 0.05))
-            if np.hypot(oxy[0] - bxy[0], oxy[1] - bxy[1]) >= ws.box_spacing + 0.07:
-                return {"target": (sample_object(dcfg.object, rng, world), oxy)}, bxy, grid
-        raise RuntimeError("could not sample a pick-and-place layout")
-    from vdemo.planning.problems import clear_and_place_scene
-
-    scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles))
-    layout = {}
-    for o in scene.objects:
-        kind = "water_bottle" if o.name == "bottle" else "cylinder"
-        layout[o.name] = (sample_object(kind, rng, world), (o.x, o.y))
-    return layout, (ws.x[0] + 0.05, ws.y[1] + 0.15), grid
+        scene = pick_and_place_scene(rng, grid, str(dcfg.object), float(ws.box_spacing))
+        kinds = {"target": str(dcfg.object)}
+    else:
+        scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles))
+        kinds = {o.name: "water_bottle" if o.name == "bottle" else "cylinder" for o in scene.objects}
+    layout = {o.name: (sample_object(kinds[o.name], rng, world), (o.x, o.y)) for o in scene.objects}
+    return layout, tuple(scene.box_xy), grid
 
 
 def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
@@ -92,7 +85,7 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     domain, repository = build_domain(compose_plan_config([f"domain={dcfg.task.name}"]).domain, dcfg.skills)
     runtime = Runtime(dcfg.runtime, robot, model, data, grid, {n: s for n, (s, _) in layout.items()}, box_xy,
                       policies or make_policies(dcfg, int(dcfg.seed), repository), on_step=on_step,
-                      repository=repository)
+                      repository=repository, table=dcfg.workspace)
     runtime.robot_at = "home"
     if dcfg.task.name == "pick_and_place":
         tasks = [("pick_and_place", "target", str(dcfg.mode), BOX)]

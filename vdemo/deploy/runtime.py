@@ -58,13 +58,14 @@ class EpisodeResult:
 
 class Runtime:
     def __init__(self, dcfg, robot, model, data, grid: Grid, objects: dict, box_xy, policies: dict,
-                 on_step=None, repository=None):
+                 on_step=None, repository=None, table=None):
         """``objects``: name -> ObjectSpec; ``policies``: learned operator -> callable(observation,
         target_pose) -> env action (8), with a ``reset(observation, target_pose)``;
-        ``repository``: the ``SkillRepository`` whose operators the plans use."""
+        ``repository``: the ``SkillRepository`` whose operators the plans use; ``table``: the
+        workspace config (its home and disposal locations)."""
         self.cfg, self.robot, self.model, self.data = dcfg, robot, model, data
         self.grid, self.objects, self.box_xy, self.policies = grid, objects, tuple(box_xy), policies
-        self.repository, self.domain = repository, None
+        self.repository, self.domain, self.table = repository, None, table
         self._period = None
         self.robot_at = "home"
         self.held: str | None = None
@@ -88,8 +89,10 @@ class Runtime:
                 placed[name] = DISPOSAL
             else:
                 table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
+        if self.table is None:
+            raise ExecutionError("the runtime senses the scene only with the table config (Runtime(table=...))")
         scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,
-                      disposal_xy=tuple(self.cfg.motion.disposal_xy), home_xy=tuple(self.cfg.motion.home_xy))
+                      disposal_xy=tuple(self.table.disposal_xy), home_xy=tuple(self.table.home_xy))
         ab = abstract(scene, self.grid)
         for name, loc in placed.items():
             ab.facts.add(("at", name, loc))

@@ -44,11 +44,19 @@ class SceneObject:
 
 @dataclass
 class Grid:
+    """The table's cells; its frame is the caller's (``conf/workspace``: the robot base's)."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
     cell: float = 0.04
-    x: tuple[float, float] = (0.125, 0.351)
-    y: tuple[float, float] = (-0.2, 0.2)
     corridor: int | None = None  # rows in front of the approach cell (None: to the front edge)
     corridor_width: int = 3  # columns, centred on the approach column
+
+    @classmethod
+    def from_workspace(cls, ws) -> "Grid":
+        """The grid of a table config (``conf/workspace``)."""
+        return cls(cell=float(ws.cell), x=tuple(ws.x), y=tuple(ws.y), corridor=ws.corridor,
+                   corridor_width=int(ws.corridor_width))
 
     @property
     def rows(self) -> int:
@@ -77,8 +85,9 @@ class Scene:
     box_xy: tuple[float, float] | None = None
     held: str | None = None
     robot_at: str = HOME
-    disposal_xy: tuple[float, float] = (0.0, -0.45)
-    home_xy: tuple[float, float] = (0.3, 0.0)
+    # the table's home and disposal points (conf/workspace); None where nothing moves there
+    disposal_xy: tuple[float, float] | None = None
+    home_xy: tuple[float, float] | None = None
 
 
 @dataclass

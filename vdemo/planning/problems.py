@@ -1,9 +1,12 @@
 """Planning problems from sampled scenes (the paper's pick-and-place and clear-and-place).
 
-Pick-and-place: the object and the box lie in opposite halves of the table (split at y=0),
-0.15 m apart at least. Clear-and-place: obstacle cylinders on grid cells in a checkerboard
-(no two side by side), never in the two rows farthest from the robot; the bottle in those
-two rows. Object names are ordered by distance from the robot.
+The one scene sampler of the table (``conf/workspace``), for the planner alone (``plan.py``)
+and for deployment, which builds the same scene in MuJoCo. Pick-and-place: the object and
+the box lie in opposite halves of the table (split at y=0), ``box_spacing`` + 0.07 m apart at
+least (the box's half width). Clear-and-place: obstacle cylinders on grid cells in a
+checkerboard (no two side by side), never in the two rows farthest from the robot; the
+bottle in those two rows; the box beside the table's left edge. Object names are ordered by
+distance from the robot.
 """
 
 from __future__ import annotations
@@ -13,16 +16,18 @@ import numpy as np
 from vdemo.planning.abstraction import BOX, Grid, Scene, SceneObject, abstract, restrict
 from vdemo.planning.planner import Problem
 
+BOX_HALF_DIAGONAL = 0.07  # m, beyond box_spacing: the box's floor half width and a margin
 
-def pick_and_place_scene(rng: np.random.Generator, grid: Grid, obj: str = "cylinder") -> Scene:
+
+def pick_and_place_scene(rng: np.random.Generator, grid: Grid, obj: str = "cylinder", box_spacing: float = 0.15,
+                         name: str = "target") -> Scene:
+    """One object (named ``name``, of kind ``obj``) and the box."""
     for _ in range(1000):
         side = rng.choice([-1.0, 1.0])
-        ox = rng.uniform(grid.x[0] + 0.02, grid.x[1] - 0.02)
-        oy = side * rng.uniform(0.03, grid.y[1] - 0.02)
-        bx = rng.uniform(grid.x[0] + 0.05, grid.x[1] - 0.05)
-        by = -side * rng.uniform(0.05, abs(grid.y[0]) - 0.05)
-        if np.hypot(ox - bx, oy - by) >= 0.15:
-            return Scene([SceneObject(obj, ox, oy, 0.02)], box_xy=(bx, by))
+        ox, oy = rng.uniform(grid.x[0] + 0.03, grid.x[1] - 0.03), side * rng.uniform(0.05, grid.y[1] - 0.03)
+        bx, by = rng.uniform(grid.x[0] + 0.05, grid.x[1] - 0.05), -side * rng.uniform(0.12, grid.y[1] + 0.05)
+        if np.hypot(ox - bx, oy - by) >= box_spacing + BOX_HALF_DIAGONAL:
+            return Scene([SceneObject(name, ox, oy, 0.02)], box_xy=(bx, by))
     raise RuntimeError("could not sample a pick-and-place scene")
 
 
@@ -38,8 +43,7 @@ def clear_and_place_scene(rng: np.random.Generator, grid: Grid, obstacles: int, 
     picks.sort()
     objects = [SceneObject(f"cyl{i + 1}", *grid.center(r, c), 0.02) for i, (r, c) in enumerate(picks)]
     objects.append(SceneObject(target, *grid.center(br, bc), 0.025))
-    bx = grid.x[0] + 0.1
-    return Scene(objects, box_xy=(bx, grid.y[1] + 0.12))
+    return Scene(objects, box_xy=(grid.x[0] + 0.05, grid.y[1] + 0.15))
 
 
 def make_problem(domain, scene: Scene, grid: Grid, kind: str, **task_args) -> tuple[Problem, object]:

@@ -6,7 +6,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from omegaconf import OmegaConf
 
 from vdemo.planning.abstraction import Abstraction, Grid
 from vdemo.planning.planner import Planner, Problem
@@ -25,27 +24,29 @@ class PlanningSetup:
     planner: Planner
 
 
-def grid_from(cfg) -> Grid:
-    g = OmegaConf.to_container(cfg.problem.grid)
-    return Grid(cell=g["cell"], x=tuple(g["x"]), y=tuple(g["y"]), corridor=g["corridor"],
-                corridor_width=g["corridor_width"])
-
-
 def setup_from_config(cfg, domain) -> PlanningSetup:
     """``domain``: the config's domain with the repository's operators (``build_domain``)."""
-    grid = grid_from(cfg)
+    ws = cfg.workspace
+    grid = Grid.from_workspace(ws)
     rng = np.random.default_rng(cfg.seed)
     if domain.name == "clear_and_place":
         scene = clear_and_place_scene(rng, grid, int(cfg.problem.obstacles))
-        problem, abstraction = make_problem(domain, scene, grid, "clear_and_place", obj="bottle")
+        problem, abstraction = make_problem(domain, on_table(scene, ws), grid, "clear_and_place", obj="bottle")
     elif domain.name == "pick_and_place":
-        scene = pick_and_place_scene(rng, grid, str(cfg.problem.object))
-        problem, abstraction = make_problem(domain, scene, grid, "pick_and_place",
-                                            obj=str(cfg.problem.object), mode=str(cfg.problem.mode))
+        obj = str(cfg.problem.object)
+        scene = pick_and_place_scene(rng, grid, obj, float(ws.box_spacing), name=obj)
+        problem, abstraction = make_problem(domain, on_table(scene, ws), grid, "pick_and_place", obj=obj,
+                                            mode=str(cfg.problem.mode))
     else:
         raise ValueError(f"domain {domain.name!r} has no problem generator")
     planner = Planner(domain, max_depth=cfg.planner.max_depth, max_expansions=cfg.planner.max_expansions)
     return PlanningSetup(domain, problem, abstraction, planner)
+
+
+def on_table(scene, ws):
+    """The scene with the table's home and disposal locations (``conf/workspace``)."""
+    scene.home_xy, scene.disposal_xy = tuple(ws.home_xy), tuple(ws.disposal_xy)
+    return scene
 
 
 def describe_state(setup: PlanningSetup) -> str:
