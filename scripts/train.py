@@ -7,6 +7,7 @@ starts episodes from successful grasps of the latest trained grasp policy.
 refused unless ``resume=true`` or ``overwrite=true``.
 """
 
+import logging
 import sys
 from pathlib import Path
 
@@ -20,6 +21,7 @@ from vdemo.training.trainer import train
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
+    logging.getLogger("torchrl").setLevel(logging.WARNING)  # its storage set-up notes are not the job's progress
     try:
         validate(cfg)
         result = train(cfg, Path(HydraConfig.get().runtime.output_dir))

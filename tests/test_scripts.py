@@ -115,3 +115,16 @@ def test_make_grasp_states_from_a_packaged_skill(tmp_path):
 
     assert load_grasp_states(tmp_path / "s").shape == (2,)
     assert "policy skills/grasp_and_lift" in (tmp_path / "s" / "info.json").read_text()
+
+
+def test_the_main_job_prints_no_library_warnings(tmp_path):
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}  # a new user's shell
+    out = subprocess.run([sys.executable, "scripts/train.py", "task=grasp", "stage=fixed_height", "preset=tiny",
+                          "logger.progress=false", f"hydra.run.dir={tmp_path}"], cwd=ROOT, capture_output=True,
+                         text=True, timeout=300, env=env)
+    assert out.returncode == 0, out.stderr
+    console = out.stdout + out.stderr
+    assert "done: 6 updates" in out.stdout
+    assert not any(s in console for s in ("Warning", "GLFWError", "[torchrl][INFO]")), console[-2000:]

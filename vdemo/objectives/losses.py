@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import torch
@@ -36,6 +37,12 @@ class Losses:
 
 
 def make_losses(actor, critic, discriminator, algo) -> Losses:
+    with warnings.catch_warnings():  # TorchRL's own annotation check on a buffer that BCLoss registers itself
+        warnings.filterwarnings("ignore", message="The name target_actor_network_params wasn't part of the annotations")
+        return _make_losses(actor, critic, discriminator, algo)
+
+
+def _make_losses(actor, critic, discriminator, algo) -> Losses:
     ppo = ClipPPOLoss(
         actor, critic, clip_epsilon=algo.ppo.clip, entropy_coeff=algo.ppo.entropy,
         critic_coeff=algo.ppo.critic_coeff, loss_critic_type="l2", normalize_advantage=False,
