@@ -9,9 +9,10 @@ from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot, RobotConfigError
 from vdemo.deploy.objects import revolution_mesh, sample_object, water_bottle_profile
 from vdemo.deploy.tabletop import build_tabletop
+from vdemo.deploy_config import compose_robot_config
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
 
-RCFG = OmegaConf.load(ROOT / "conf" / "robot" / "panda.yaml")
+RCFG = compose_robot_config("panda")
 
 
 @pytest.fixture

@@ -10,6 +10,7 @@ from conftest import ROOT
 LAYERS = [
     {"vdemo.storage", "vdemo.geometry"},
     {"vdemo.config"},
+    {"vdemo.robot_config"},
     {"vdemo.deploy_config", "vdemo.cli", "vdemo.robots", "vdemo.planning"},
     {"vdemo.envs"},
     {"vdemo.collectors", "vdemo.objectives"},

@@ -16,6 +16,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from vdemo.config import ConfigError, compose
+from vdemo.robot_config import RobotConfig, register_robot_config, validate_robot
 
 OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects, built in vdemo/deploy/objects.py
 MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
@@ -117,7 +118,7 @@ class DeployTaskConfig:
 
 @dataclass
 class DeployConfig:
-    robot: Any = MISSING
+    robot: RobotConfig = MISSING
     task: DeployTaskConfig = MISSING
     object: str = MISSING
     mode: str = MISSING
@@ -165,6 +166,7 @@ class PlanConfig:
 
 
 def register_deploy_configs() -> None:
+    register_robot_config()
     cs = ConfigStore.instance()
     cs.store(name="deploy_schema", node=DeployConfig)
     cs.store(name="evaluate_tasks_schema", node=EvaluateTasksConfig)
@@ -235,6 +237,7 @@ def validate_deploy(cfg: DictConfig) -> None:
     _one_of(cfg, "mode", MODES)
     _at_least(cfg, 0, "obstacles")
     _one_of(cfg, "policy", POLICIES)
+    validate_robot(cfg.robot)
     validate_runtime(cfg)
 
 
@@ -274,3 +277,8 @@ def compose_deploy_config(overrides: list[str] | None = None) -> DictConfig:
     cfg = compose_deploy_family("deploy", overrides)
     validate_deploy(cfg)
     return cfg
+
+
+def compose_robot_config(name: str) -> DictConfig:
+    """``conf/robot/<name>.yaml`` under its schema, checked."""
+    return compose_deploy_config([f"robot={name}"]).robot

@@ -1,8 +1,12 @@
-# Franka Emika Panda with its own hand, from MuJoCo Menagerie. The only place in the code
-# base that names Panda joints, bodies, geoms or actuators.
+# Franka Emika Panda with its own hand, from MuJoCo Menagerie: one model. The robot configs
+# are the only place in the code base that names joints, bodies, geoms or actuators
+# (schema: vdemo/robot_config.py).
+defaults:
+  - robot_schema
+  - _self_
+
 name: panda
-menagerie: franka_emika_panda
-entry: panda
+arm: {menagerie: franka_emika_panda, entry: panda}
 ee_body: hand                 # the gripper base: its pose and velocities feed the policy
 ee_offset: [0.0, 0.0, 0.1034] # IK frame: between the fingertips, in ee_body coordinates
 approach_axis: [0.0, 0.0, 1.0]  # ee_body axis the fingers point along

@@ -41,25 +41,102 @@ def menagerie_spec(name: str, entry: str, robot: str) -> mujoco.MjSpec:
                                f"({type(err).__name__}: {str(err)[:200]})") from None
 
 
+def part(rcfg, name: str) -> str:
+    """A gripper part's name in the composed model (the gripper model's name + the mount prefix)."""
+    return f"{rcfg.mount.prefix}{name}" if rcfg.gripper_model is not None else name
+
+
+def _found(thing, rcfg, key: str, value, where: str):
+    if thing is None:
+        raise RobotConfigError(f"robot {rcfg.name}: {key} {value!r} is not in {where}")
+    return thing
+
+
 def load_robot_spec(rcfg) -> mujoco.MjSpec:
-    spec = menagerie_spec(rcfg.menagerie, rcfg.entry, rcfg.name)
-    try:
-        body = spec.body(rcfg.ee_body)
-    except Exception:  # noqa: BLE001 - MjSpec raises different errors per version
-        body = None
-    if body is None:
-        raise RobotConfigError(f"robot {rcfg.name}: ee_body {rcfg.ee_body!r} is not a body of {rcfg.menagerie}/{rcfg.entry}")
+    """The robot as one MjSpec: the arm model, with the gripper model attached at the mount
+    site when the config names one; the IK site, gravity compensation, servoed torque motors
+    and the gripper's actuator and pad overrides applied."""
+    arm_name = f"{rcfg.arm.menagerie}/{rcfg.arm.entry}"
+    spec = menagerie_spec(rcfg.arm.menagerie, rcfg.arm.entry, rcfg.name)
+    hand_name = arm_name
+    if rcfg.gripper_model is not None:
+        gripper = menagerie_spec(rcfg.gripper_model.menagerie, rcfg.gripper_model.entry, rcfg.name)
+        hand_name = f"{rcfg.gripper_model.menagerie}/{rcfg.gripper_model.entry}"
+        site = _found(spec.site(rcfg.mount.site), rcfg, "mount.site", rcfg.mount.site, arm_name)
+        # the scene sets the physics options; matching them here leaves attach nothing to reconcile
+        spec.option.impratio, spec.option.cone = gripper.option.impratio, gripper.option.cone
+        gripper.worldbody.first_body().quat = list(rcfg.mount.quat)
+        spec.attach(gripper, site=site, prefix=rcfg.mount.prefix)
+    body = _found(spec.body(part(rcfg, rcfg.ee_body)), rcfg, "ee_body", rcfg.ee_body, hand_name)
     body.add_site(name=EE_SITE, pos=list(rcfg.ee_offset), size=[0.005] * 3, group=4)
-    if rcfg.get("gravity_compensation", False):  # as the arm's own controller does
+    if rcfg.gravity_compensation:  # as the arm's own controller does
         for b in spec.bodies:
             b.gravcomp = 1.0
-    act = spec.actuator(rcfg.gripper_actuator)
-    if act is None:
-        raise RobotConfigError(f"robot {rcfg.name}: gripper_actuator {rcfg.gripper_actuator!r} not found")
-    if rcfg.get("gripper_gain") is not None:
+    if rcfg.exclude_base_contacts:
+        for b in spec.bodies:
+            parent = b.parent
+            if parent is not None and parent.name and parent.parent is not None and parent.parent.name == "world":
+                spec.add_exclude(bodyname1=parent.name, bodyname2=b.name)
+    _servo_arm(spec, rcfg, arm_name)
+    act = _found(spec.actuator(part(rcfg, rcfg.gripper_actuator)), rcfg, "gripper_actuator", rcfg.gripper_actuator,
+                 hand_name)
+    if rcfg.gripper_gain is not None:
         act.gainprm[0] = rcfg.gripper_gain
+    if rcfg.gripper_bias is not None:
         act.biasprm[:3] = list(rcfg.gripper_bias)
+    if rcfg.gripper_force_range is not None:
+        act.forcerange, act.forcelimited = list(rcfg.gripper_force_range), True
+    _pad_contacts(spec, rcfg, hand_name)
     return spec
+
+
+def _servo_arm(spec: mujoco.MjSpec, rcfg, arm_name: str) -> None:
+    """Position servos as they are; torque motors become servos with the configured gains,
+    their torque limits kept as force limits. A motor under ``actuation.kind=position``
+    would take joint angles as torques: refused here, not later as "target not reached"."""
+    for i, (name, joint) in enumerate(zip(rcfg.arm_actuators, rcfg.arm_joints)):
+        act = _found(spec.actuator(name), rcfg, f"arm_actuators.{i}", name, arm_name)
+        motor = act.biastype == mujoco.mjtBias.mjBIAS_NONE
+        if rcfg.actuation.kind == "position":
+            if motor:
+                raise RobotConfigError(f"robot {rcfg.name}: arm_actuators.{i}={name!r} is a torque motor; set "
+                                       "actuation.kind=torque with actuation.kp and actuation.kd")
+            continue
+        if not motor:
+            raise RobotConfigError(f"robot {rcfg.name}: actuation.kind=torque, but arm_actuators.{i}={name!r} is "
+                                   "already a servo")
+        jnt = _found(spec.joint(joint), rcfg, f"arm_joints.{i}", joint, arm_name)
+        kp, kd = float(rcfg.actuation.kp[i]), float(rcfg.actuation.kd[i])
+        limit = act.ctrlrange if act.ctrllimited else act.forcerange
+        act.forcerange, act.forcelimited = list(limit), True
+        act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
+        act.gainprm[0], act.biasprm[:3] = kp, [0.0, -kp, -kd]
+        act.ctrlrange, act.ctrllimited = list(jnt.range), True
+
+
+def _pad_contacts(spec: mujoco.MjSpec, rcfg, hand_name: str) -> None:
+    pc = rcfg.pad_contact
+    for i, pad in enumerate(rcfg.finger_pads):
+        _found(spec.body(part(rcfg, pad.body)), rcfg, f"finger_pads.{i}.body", pad.body, hand_name)
+        for g in pad_geoms(spec, rcfg, pad):
+            if pc.condim is not None:
+                g.condim = pc.condim
+            if pc.torsional_friction is not None:
+                g.friction[1] = pc.torsional_friction
+
+
+def is_pad(geom, rcfg, pad, prefix: str = "") -> bool:
+    """Whether a spec geom is one of ``pad``'s (by default class or by name); ``prefix``: the
+    scene's prefix of the robot."""
+    if pad.class_prefix is not None:
+        return geom.classname.name.startswith(f"{prefix}{part(rcfg, pad.class_prefix)}")
+    return geom.name.startswith(f"{prefix}{part(rcfg, pad.geom_prefix)}")
+
+
+def pad_geoms(spec: mujoco.MjSpec, rcfg, pad) -> list:
+    """The geoms of one finger pad in the robot's spec."""
+    body = part(rcfg, pad.body)
+    return [g for g in spec.geoms if g.parent.name == body and is_pad(g, rcfg, pad)]
 
 
 @dataclass
@@ -84,8 +161,9 @@ class Robot:
             arm_qpos=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_qposadr) for j in rcfg.arm_joints]),
             arm_dofs=np.array([self._id(mujoco.mjtObj.mjOBJ_JOINT, name(j), "arm_joints", model.jnt_dofadr) for j in rcfg.arm_joints]),
             arm_actuators=np.array([self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name(a), "arm_actuators") for a in rcfg.arm_actuators]),
-            gripper_actuator=self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name(rcfg.gripper_actuator), "gripper_actuator"),
-            ee_body=self._id(mujoco.mjtObj.mjOBJ_BODY, name(rcfg.ee_body), "ee_body"),
+            gripper_actuator=self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name(part(rcfg, rcfg.gripper_actuator)),
+                                      "gripper_actuator"),
+            ee_body=self._id(mujoco.mjtObj.mjOBJ_BODY, name(part(rcfg, rcfg.ee_body)), "ee_body"),
             ee_site=self._id(mujoco.mjtObj.mjOBJ_SITE, name(EE_SITE), "ee_offset"),
             left_pads=self._pads(spec, rcfg.finger_pads[0], prefix),
             right_pads=self._pads(spec, rcfg.finger_pads[1], prefix),
@@ -121,13 +199,14 @@ class Robot:
         return int(table[i]) if table is not None else i
 
     def _pads(self, spec, pad_cfg, prefix) -> frozenset:
-        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"{prefix}{pad_cfg.body}")
+        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"{prefix}{part(self.cfg, pad_cfg.body)}")
         if body < 0:
             raise RobotConfigError(f"robot {self.cfg.name}: finger_pads body {pad_cfg.body!r} not found")
         geoms = frozenset(g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == body
-                          and spec.geoms[g].classname.name.startswith(pad_cfg.class_prefix))
+                          and is_pad(spec.geoms[g], self.cfg, pad_cfg, prefix))
         if not geoms:
-            raise RobotConfigError(f"robot {self.cfg.name}: no geom of class {pad_cfg.class_prefix}* in {pad_cfg.body}")
+            which = pad_cfg.class_prefix if pad_cfg.class_prefix is not None else pad_cfg.geom_prefix
+            raise RobotConfigError(f"robot {self.cfg.name}: finger_pads: no geom {which}* in {pad_cfg.body}")
         return geoms
 
     def _hand_half_extents(self) -> tuple[float, float]:
@@ -137,7 +216,7 @@ class Robot:
         d = mujoco.MjData(m)
         mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, self.cfg.home_key))
         mujoco.mj_forward(m, d)
-        hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, self.cfg.ee_body)
+        hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, part(self.cfg, self.cfg.ee_body))
         bodies = {hand}
         for b in range(hand + 1, m.nbody):  # MuJoCo numbers a parent before its children
             if m.body_parentid[b] in bodies:

@@ -9,7 +9,6 @@ Panda base, and 0.125 m from its own base the hand cannot reach the table.
 from __future__ import annotations
 
 import mujoco
-import numpy as np
 
 from vdemo.deploy.arm import load_robot_spec
 from vdemo.deploy.objects import ObjectSpec, add_object
@@ -61,8 +60,3 @@ def box_floor_height() -> float:
 def object_geoms(model: mujoco.MjModel, name: str) -> frozenset:
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
     return frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == body and model.geom_contype[g] != 0)
-
-
-def object_pose(data: mujoco.MjData, model: mujoco.MjModel, name: str) -> tuple[np.ndarray, np.ndarray]:
-    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-    return data.xpos[b].copy(), data.xquat[b].copy()

@@ -1,0 +1,25 @@
+# Franka Emika Panda without its hand (panda_nohand) and a Robotiq 2F-85 on its flange.
+defaults:
+  - robot_schema
+  - _self_
+
+name: panda_2f85
+arm: {menagerie: franka_emika_panda, entry: panda_nohand}
+gripper_model: {menagerie: robotiq_2f85, entry: 2f85}
+mount: {site: attachment_site, prefix: gripper/}
+ee_body: base
+ee_offset: [0.0, 0.0, 0.131]  # the pads' midpoint with the hand open
+approach_axis: [0.0, 0.0, 1.0]
+closing_axis: [0.0, 1.0, 0.0]
+finger_pads:
+  - {body: left_pad, geom_prefix: left_pad}
+  - {body: right_pad, geom_prefix: right_pad}
+gripper_actuator: fingers_actuator
+gripper_open: 0.0
+gripper_closed: 255.0
+gripper_force_range: [-12.0, 12.0]  # as for gen3_2f85: the real hand's force, not Menagerie's +-5
+arm_joints: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
+arm_actuators: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
+home_key: home
+max_joint_velocity: 1.5
+gravity_compensation: true

@@ -1,0 +1,145 @@
+"""Robots composed from Menagerie arms and grippers by config (issue 16, robots by config)."""
+
+import mujoco
+import numpy as np
+import pytest
+from omegaconf import OmegaConf
+
+from vdemo.config import ConfigError, load_config
+from vdemo.deploy.arm import Robot, RobotConfigError, load_robot_spec
+from vdemo.deploy.objects import sample_object
+from vdemo.deploy.tabletop import build_tabletop
+from vdemo.deploy_config import compose_robot_config
+from vdemo.robot_config import validate_robot
+
+ROBOTS = ["panda", "gen3_2f85", "panda_2f85"]
+
+
+def scene(rcfg, objects=()):
+    spec = build_tabletop(rcfg, list(objects), (0.5, -0.25))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    robot = Robot(rcfg, model, data, spec)
+    robot.reset_home()
+    mujoco.mj_forward(model, data)
+    return robot, model, data
+
+
+def drive(robot, model, data, pos, decisions=120, step=0.01):
+    """Pointing down, the IK target slides toward ``pos`` at ``step`` m a decision (as the
+    runtime's moves do), then waits there."""
+    down = robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
+    target = robot.site_pose()[0]
+    for _ in range(decisions):
+        gap = np.asarray(pos) - target
+        target = target + gap * min(1.0, step / max(np.linalg.norm(gap), 1e-9))
+        robot.solve_ik(target, down, 0.05)
+        mujoco.mj_step(model, data, 25)
+    return float(np.linalg.norm(robot.site_pose()[0] - pos))
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_each_shipped_robot_builds_reaches_and_points_down(name):
+    robot, model, data = scene(compose_robot_config(name))
+    for target in ([0.55, 0.05, 0.15], [0.45, -0.15, 0.05], [0.65, 0.18, 0.1]):
+        assert drive(robot, model, data, np.array(target)) < 0.005
+        assert robot.approach_axis()[2] < -0.99
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ROBOTS)
+def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
+    rcfg = compose_robot_config(name)
+    cyl = sample_object("cylinder", np.random.default_rng(1), load_config([]).env.world)
+    robot, model, data = scene(rcfg, [("target", cyl, (0.55, 0.0))])
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "target")
+    geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == body)
+    z0 = data.xpos[body][2]
+    offset = robot.site_pose()[0] - robot.ee_point()  # the IK site above the pads' midpoint
+    drive(robot, model, data, np.array([0.55, 0.0, 0.2]))
+    drive(robot, model, data, np.array([0.55, 0.0, z0]) + offset)
+    assert robot.pad_contacts(geoms) == (False, False)  # open: the fingers clear it
+    robot.command_gripper(True)
+    for _ in range(30):
+        mujoco.mj_step(model, data, 25)
+    assert robot.pad_contacts(geoms) == (True, True) and robot.gripper_commanded_closed()
+    drive(robot, model, data, np.array([0.55, 0.0, z0 + 0.1]) + offset, decisions=60)
+    assert data.xpos[body][2] - z0 > 0.08 and robot.pad_contacts(geoms) == (True, True)  # held, lifted
+
+
+@pytest.mark.parametrize("edit, match", [
+    ({"mount": {"site": "flange"}}, "mount.site 'flange'"),
+    ({"finger_pads": [{"body": "left_pad", "geom_prefix": "nothing"}, {"body": "right_pad", "geom_prefix": "x"}]},
+     "finger_pads: no geom nothing"),
+    ({"gripper_actuator": "fingers"}, "gripper_actuator 'fingers'"),
+    ({"arm_actuators": ["joint_1"] * 6 + ["elbow"]}, "arm_actuators.6 'elbow'"),
+])
+def test_a_robot_config_naming_what_the_models_lack_fails_naming_the_key(edit, match):
+    rcfg = OmegaConf.merge(compose_robot_config("gen3_2f85"), edit)
+    with pytest.raises(RobotConfigError, match=match):
+        scene(rcfg)
+
+
+@pytest.mark.parametrize("edit, match", [
+    ({"actuation": {"kind": "torque"}}, r"robot\.actuation\.kp"),
+    ({"actuation": {"kind": "velocity"}}, r"robot\.actuation\.kind"),
+    ({"finger_pads": [{"body": "left_pad"}]}, r"robot\.finger_pads must name"),
+    ({"finger_pads": [{"body": "a"}, {"body": "b"}]}, r"robot\.finger_pads\.0: give one"),
+    ({"closing_axis": [0, 0, 0]}, r"robot\.closing_axis"),
+])
+def test_robot_values_that_cannot_work_fail_before_any_model_loads(edit, match):
+    with pytest.raises(ConfigError, match=match):
+        validate_robot(OmegaConf.merge(compose_robot_config("gen3_2f85"), edit))
+
+
+def test_an_unknown_robot_key_is_refused(tmp_path):
+    from hydra.errors import ConfigCompositionException
+
+    from conftest import ROOT
+    from vdemo.deploy_config import compose_deploy_config
+
+    with pytest.raises(ConfigCompositionException, match="gripper_forse_range"):
+        compose_deploy_config(["robot=gen3_2f85", "robot.gripper_forse_range=[-1,1]"])
+    (tmp_path / "robot").mkdir()  # a user's robot file with a misspelt key
+    text = (ROOT / "conf" / "robot" / "gen3_2f85.yaml").read_text()
+    (tmp_path / "robot" / "mine.yaml").write_text(text + "gripper_forse_range: [-12, 12]\n")
+    with pytest.raises(ConfigCompositionException, match="robot/mine"):
+        compose_deploy_config(["robot=mine", f"hydra.searchpath=[file://{tmp_path}]"])
+
+
+def _as_motors(spec):
+    """Menagerie's Gen3 with torque motors in place of its position servos."""
+    for act in list(spec.actuators)[:7]:
+        act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_NONE
+        act.gainprm[0], act.biasprm[:3] = 1.0, [0.0, 0.0, 0.0]
+        act.ctrlrange, act.ctrllimited = list(act.forcerange), True
+    return spec
+
+
+def test_a_torque_arm_is_servoed_with_its_gains_and_refused_without(monkeypatch):
+    from vdemo.deploy import arm
+
+    real = arm.menagerie_spec
+    monkeypatch.setattr(arm, "menagerie_spec", lambda name, entry, robot: (
+        _as_motors(real(name, entry, robot)) if name == "kinova_gen3" else real(name, entry, robot)))
+    rcfg = compose_robot_config("gen3_2f85")
+    with pytest.raises(RobotConfigError, match="is a torque motor; set actuation.kind=torque"):
+        load_robot_spec(rcfg)
+    torque = OmegaConf.merge(rcfg, {"actuation": {"kind": "torque", "kp": [2000.0] * 4 + [500.0] * 3,
+                                                  "kd": [100.0] * 4 + [50.0] * 3}})
+    model = load_robot_spec(torque).compile()
+    assert model.actuator_biastype[0] == mujoco.mjtBias.mjBIAS_AFFINE and model.actuator_forcerange[0][1] == 105
+    robot, model, data = scene(torque)
+    assert drive(robot, model, data, np.array([0.55, 0.05, 0.15])) < 0.005
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ROBOTS)
+def test_a_scripted_pick_and_place_succeeds_on_each_robot(name):
+    from vdemo.deploy.episode import run_episode
+    from vdemo.deploy_config import compose_deploy_config
+
+    cfg = compose_deploy_config([f"robot={name}", "task=pick_and_place", "object=cylinder", "mode=top",
+                                 "policy=scripted", "seed=0"])
+    result = run_episode(cfg)
+    assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
