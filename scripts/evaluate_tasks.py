@@ -50,7 +50,7 @@ def main(cfg: DictConfig) -> None:
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
-    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=ev.stamp(cfg.skills))
+    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=ev.stamp(cfg.skills, cfg.robot.name))
     partial.unlink(missing_ok=True)
     print(table)
     print(f"wrote {out}/results.csv, operators.csv, table.md, chart.png")

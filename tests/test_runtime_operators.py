@@ -105,3 +105,15 @@ def test_a_skill_retrained_with_another_step_limit_is_deployed_with_it(skills_co
     assert policies["place"].max_t == 0.004 and policies["pickUp"].max_t == 0.005
     domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
     assert runtime(domain, repo).trained("place").env.action.max_translation == 0.004
+
+
+def test_a_table_is_stamped_with_the_commit_the_robot_and_the_skill_versions(skills_copy):
+    from vdemo.deploy.evaluation import stamp
+    from vdemo.skills.repository import weights_version
+
+    line = stamp(skills_copy, "gen3_2f85")
+    assert line.startswith("commit ") and ", robot gen3_2f85, " in line
+    assert f"grasp_and_lift={weights_version(skills_copy / 'grasp_and_lift')}" in line
+    before = weights_version(skills_copy / "place")
+    (skills_copy / "place" / "policy.pt").write_bytes(b"retrained")
+    assert weights_version(skills_copy / "place") != before and "move=" not in line  # primitives have no weights

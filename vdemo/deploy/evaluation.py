@@ -147,9 +147,9 @@ def combine_runs(run_dirs) -> tuple[str, pd.DataFrame, pd.DataFrame]:
     return experiment, df, pd.concat(operators, ignore_index=True) if operators else pd.DataFrame()
 
 
-def stamp(skills_dir) -> str:
-    """What a table was measured with: the commit (``+changes`` when the work tree differs)
-    and the weights version of every trained skill in ``skills_dir``."""
+def stamp(skills_dir, robot: str | None = None) -> str:
+    """What a table was measured with: the commit (``+changes`` when the work tree differs),
+    the robot and the weights version of every trained skill in ``skills_dir``."""
     root = repo_path(".")
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True,
@@ -161,7 +161,7 @@ def stamp(skills_dir) -> str:
         commit = "unknown"
     folders = sorted(p for p in repo_path(skills_dir).iterdir() if (p / SPEC).is_file() and not p.name.startswith("."))
     versions = [f"{p.name}={v}" for p in folders if (v := weights_version(p)) is not None]
-    return ", ".join([f"commit {commit}", *versions])
+    return ", ".join([f"commit {commit}", *([f"robot {robot}"] if robot else []), *versions])
 
 
 def run_policy(run) -> str:
