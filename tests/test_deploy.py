@@ -7,20 +7,19 @@ from omegaconf import OmegaConf
 from conftest import ROOT
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot, RobotConfigError
-from vdemo.deploy.objects import revolution_mesh, sample_object, water_bottle_profile
+from vdemo.deploy.objects import revolution_mesh, sample_object
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+from vdemo.object_config import object_config
 
 RCFG = compose_robot_config("panda")
 
 
 @pytest.fixture
 def scene():
-    from vdemo.config import load_config
 
-    world = load_config([]).env.world
-    obj = sample_object("cylinder", np.random.default_rng(0), world)
+    obj = sample_object("cylinder", np.random.default_rng(0))
     spec = build_tabletop(RCFG, [("target", obj, (0.5, 0.05))], (0.5, -0.2))
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -81,7 +80,7 @@ def test_missing_frame_in_robot_config_is_a_clear_error():
 
 
 def test_revolution_mesh_is_closed_and_sized():
-    prof = water_bottle_profile(0.045)
+    prof = [(z, f * 0.0225) for z, f in object_config("water_bottle").profile]  # a 0.045 m bottle
     verts, faces = revolution_mesh(prof)
     assert np.isclose(np.abs(verts[:, :2]).max(), 0.0225, atol=1e-6) and np.isclose(verts[:, 2].max(), 0.2)
     edges = {}
@@ -154,11 +153,10 @@ def test_runtime_detects_a_failed_operator_and_replans():
 
 
 def test_place_region_box_counts_an_object_wholly_on_the_box_floor():
-    from vdemo.config import load_config
     from vdemo.deploy.runtime import Runtime
     from vdemo.planning.abstraction import Grid
 
-    cube = sample_object("cube", np.random.default_rng(0), load_config([]).env.world)
+    cube = sample_object("cube", np.random.default_rng(0))
     cfg = OmegaConf.create({"place": {"region": "box"}})
     rt = Runtime(cfg, None, None, None, Grid(cell=0.04, x=(0.4, 0.6), y=(-0.2, 0.2)), {"target": cube}, (0.5, -0.2), {})
     at = {"xyz": np.array([0.55, -0.2, 0.03])}

@@ -4,7 +4,6 @@ import pytest
 
 from test_deploy import RCFG, Fumble
 from vdemo import geometry as geo
-from vdemo.config import load_config
 from vdemo.deploy.arm import Robot
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw, footprint_clearance
 from vdemo.deploy.objects import sample_object
@@ -44,8 +43,7 @@ def _scene(objects):
 
 
 def test_hand_footprint_comes_from_the_model():
-    world = load_config([]).env.world
-    robot, _, _ = _scene([("target", sample_object("cylinder", np.random.default_rng(0), world), (0.5, 0.05))])
+    robot, _, _ = _scene([("target", sample_object("cylinder", np.random.default_rng(0)), (0.5, 0.05))])
     along, across = robot.hand_half_extents
     assert 0.08 < along < 0.12 and 0.02 < across < 0.05  # the Panda hand: 0.2 m palm, fingers open
 
@@ -56,9 +54,8 @@ def test_top_pick_up_turns_the_open_hand_clear_of_a_tall_neighbour():
     from vdemo.planning.abstraction import Grid
     from vdemo.skills.repository import build_domain
 
-    world = load_config([]).env.world
     rng = np.random.default_rng(0)
-    cyl, bottle = sample_object("cylinder", rng, world), sample_object("water_bottle", rng, world)
+    cyl, bottle = sample_object("cylinder", rng), sample_object("water_bottle", rng)
     robot, model, data = _scene([("target", cyl, (0.55, 0.0)), ("bottle", bottle, (0.55, 0.0))])
     closing = geo.quat_to_mat(robot.train_frame_quat())[:2, 0]
     bxy = np.array([0.55, 0.0]) + 0.09 * closing / np.linalg.norm(closing)  # the bottle under the palm's end

@@ -10,7 +10,7 @@ from conftest import ROOT
 LAYERS = [
     {"vdemo.storage", "vdemo.geometry"},
     {"vdemo.config"},
-    {"vdemo.robot_config"},
+    {"vdemo.robot_config", "vdemo.object_config"},
     {"vdemo.deploy_config", "vdemo.cli", "vdemo.robots", "vdemo.planning"},
     {"vdemo.envs"},
     {"vdemo.collectors", "vdemo.objectives"},

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from vdemo.config import ConfigError, load_config
+from vdemo.config import ConfigError
 from vdemo.deploy.arm import Robot, RobotConfigError, load_robot_spec
 from vdemo.deploy.objects import sample_object
 from vdemo.deploy.tabletop import build_tabletop
@@ -50,7 +50,7 @@ def test_each_shipped_robot_builds_reaches_and_points_down(name):
 @pytest.mark.parametrize("name", ROBOTS)
 def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
     rcfg = compose_robot_config(name)
-    cyl = sample_object("cylinder", np.random.default_rng(1), load_config([]).env.world)
+    cyl = sample_object("cylinder", np.random.default_rng(1))
     robot, model, data = scene(rcfg, [("target", cyl, (0.55, 0.0))])
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "target")
     geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == body)

@@ -13,7 +13,7 @@ from vdemo.skills.repository import build_domain
 
 
 def _runtime():
-    cyl = sample_object("cylinder", np.random.default_rng(0), load_config([]).env.world)
+    cyl = sample_object("cylinder", np.random.default_rng(0))
     robot, model, data = _scene([("target", cyl, (0.6, 0.15))])
     mujoco.mj_step(model, data, 20)
     cfg = compose_deploy_config(["task=pick_and_place"]).runtime

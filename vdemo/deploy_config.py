@@ -16,9 +16,9 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from vdemo.config import ConfigError, compose
+from vdemo.object_config import object_names
 from vdemo.robot_config import RobotConfig, register_robot_config, validate_robot
 
-OBJECTS = ("cylinder", "cube", "wine_glass", "water_bottle")  # the deployment objects, built in vdemo/deploy/objects.py
 MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
 DEPLOY_TASKS = ("pick_and_place", "clear_and_place")
 POLICIES = ("skills", "scripted")
@@ -233,7 +233,7 @@ def validate_workspace(cfg: DictConfig) -> None:
 
 def validate_deploy(cfg: DictConfig) -> None:
     _one_of(cfg, "task.name", DEPLOY_TASKS)
-    _one_of(cfg, "object", OBJECTS)
+    _one_of(cfg, "object", object_names())
     _one_of(cfg, "mode", MODES)
     _at_least(cfg, 0, "obstacles")
     _one_of(cfg, "policy", POLICIES)
@@ -244,7 +244,7 @@ def validate_deploy(cfg: DictConfig) -> None:
 def validate_evaluate_tasks(cfg: DictConfig) -> None:
     validate_deploy(cfg)
     _one_of(cfg, "experiment", DEPLOY_TASKS)
-    _one_of(cfg, "objects", OBJECTS)
+    _one_of(cfg, "objects", object_names())
     _one_of(cfg, "modes", MODES)
     _at_least(cfg, 0, "obstacle_counts")
     _at_least(cfg, 1, "seeds", "episodes")
@@ -254,7 +254,7 @@ def validate_evaluate_tasks(cfg: DictConfig) -> None:
 
 
 def validate_plan(cfg: DictConfig) -> None:
-    _one_of(cfg, "problem.object", OBJECTS)
+    _one_of(cfg, "problem.object", object_names())
     _one_of(cfg, "problem.mode", MODES)
     _at_least(cfg, 0, "problem.obstacles")
     _at_least(cfg, 1, "planner.max_depth", "planner.max_expansions")

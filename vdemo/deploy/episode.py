@@ -8,7 +8,6 @@ import numpy as np
 
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
-from vdemo.config import load_config
 from vdemo.deploy.arm import Robot
 from vdemo.deploy.objects import sample_object
 from vdemo.deploy.runtime import Runtime
@@ -59,7 +58,6 @@ def make_policies(dcfg, seed: int, repository=None) -> dict:
 
 def sample_layout(dcfg, rng):
     """Object name -> (ObjectSpec, xy) and the box xy, per the task's placement rules."""
-    world = load_config([]).env.world
     ws = dcfg.workspace
     grid = Grid.from_workspace(ws)
     if dcfg.task.name == "pick_and_place":
@@ -68,7 +66,7 @@ def sample_layout(dcfg, rng):
     else:
         scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles))
         kinds = {o.name: "water_bottle" if o.name == "bottle" else "cylinder" for o in scene.objects}
-    layout = {o.name: (sample_object(kinds[o.name], rng, world), (o.x, o.y)) for o in scene.objects}
+    layout = {o.name: (sample_object(kinds[o.name], rng), (o.x, o.y)) for o in scene.objects}
     return layout, tuple(scene.box_xy), grid
 
 

@@ -1,4 +1,6 @@
-"""Deployment objects built with MjSpec: cylinder, cube, wine glass, water bottle.
+"""Deployment objects built with MjSpec from their configs (``conf/tabletop_objects/``, schema
+``vdemo/object_config.py``): cylinders, boxes and solids of revolution (the wine glass, the
+water bottle).
 
 Glass and bottle are meshes of revolution: a profile r(z) turned about the z axis. The
 visual mesh is the whole surface; collision is a compound of convex pieces, one frustum
@@ -16,57 +18,46 @@ from itertools import pairwise
 import mujoco
 import numpy as np
 
-from vdemo.deploy_config import OBJECTS
+from vdemo.object_config import object_config
 
 SEGMENTS = 24
 
 
 @dataclass(frozen=True)
 class ObjectSpec:
-    kind: str
+    kind: str  # the object's name (its config file)
     half_extents: tuple[float, float, float]
     mass: float
     profile: tuple[tuple[float, float], ...] = ()  # (z from the base, radius) for revolutions
     shell_from: float | None = None  # z from the base above which the object is a thin shell
+    shape: str = "revolution"  # cylinder | box | revolution
 
 
 SHELL_THICKNESS = 0.002  # glass wall of a wine glass's bowl
-GLASS_BOWL_FROM = 0.085  # unscaled height where the glass's hollow bowl begins
 
 
-def wine_glass_profile(scale: float) -> list[tuple[float, float]]:
-    """Foot, stem and bowl of a 0.17 m glass with a 0.04 m bowl radius, scaled."""
-    pts = [(0.0, 0.035), (0.004, 0.035), (0.008, 0.006), (0.07, 0.005), (0.085, 0.025),
-           (0.11, 0.039), (0.14, 0.040), (0.17, 0.036)]
-    return [(z * scale, r * scale) for z, r in pts]
-
-
-def water_bottle_profile(diameter: float) -> list[tuple[float, float]]:
-    """A 0.2 m bottle: body, shoulder, neck, cap."""
-    r = diameter / 2
-    pts = [(0.0, 0.92 * r), (0.005, r), (0.13, r), (0.16, 0.55 * r), (0.175, 0.32 * r), (0.2, 0.32 * r)]
-    return pts
-
-
-def sample_object(kind: str, rng: np.random.Generator, world) -> ObjectSpec:
-    mass = float(rng.uniform(*world.object_mass))
-    if kind == "cylinder":
-        r = rng.uniform(*world.object_diameter) / 2
-        h = rng.uniform(0.06, 0.12)
-        return ObjectSpec(kind, (r, r, h / 2), mass)
-    if kind == "cube":
-        e = rng.uniform(0.035, 0.04) / 2
-        return ObjectSpec(kind, (e, e, e), mass)
+def sample_object(kind: str, rng: np.random.Generator) -> ObjectSpec:
+    """One object of config ``kind``, its sizes and mass drawn from the config's ranges."""
+    cfg = object_config(kind)
+    mass = float(rng.uniform(*cfg.mass))
+    if cfg.shape == "cylinder":
+        r = rng.uniform(*cfg.diameter) / 2
+        h = rng.uniform(*cfg.height)
+        return ObjectSpec(kind, (r, r, h / 2), mass, shape="cylinder")
+    if cfg.shape == "box":
+        e = rng.uniform(*cfg.edge) / 2
+        return ObjectSpec(kind, (e, e, e), mass, shape="box")
     shell_from = None
-    if kind == "wine_glass":
-        scale = rng.uniform(0.8, 1.0)
-        prof, shell_from = wine_glass_profile(scale), GLASS_BOWL_FROM * scale
-    elif kind == "water_bottle":
-        prof = water_bottle_profile(rng.uniform(0.04, 0.05))
+    if cfg.scale is not None:
+        scale = rng.uniform(*cfg.scale)
+        prof = [(z * scale, r * scale) for z, r in cfg.profile]
+        shell_from = None if cfg.shell_from is None else cfg.shell_from * scale
     else:
-        raise ValueError(f"object {kind!r} is unknown; choose one of {OBJECTS}")
+        radius = rng.uniform(*cfg.diameter) / 2
+        prof = [(z, f * radius) for z, f in cfg.profile]
+        shell_from = cfg.shell_from
     rmax, height = max(r for _, r in prof), prof[-1][0]
-    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof), shell_from)
+    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof), shell_from, shape="revolution")
 
 
 def piece_volumes(profile, shell_from: float | None = None) -> list[float]:
@@ -113,11 +104,11 @@ def add_object(spec: mujoco.MjSpec, name: str, obj: ObjectSpec, pos, friction: f
     body.add_freejoint(name=f"{name}_free")
     hx, hy, hz = obj.half_extents
     fr = [friction, 0.005, 0.0001]
-    if obj.kind == "cylinder":
+    if obj.shape == "cylinder":
         body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[hx, hz, 0],
                       mass=obj.mass, friction=fr, condim=4, rgba=rgba)
         return
-    if obj.kind == "cube":
+    if obj.shape == "box":
         body.add_geom(name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, hz],
                       mass=obj.mass, friction=fr, condim=4, rgba=rgba)
         return
