@@ -297,16 +297,30 @@ def test_top_grasp_closes_only_once_the_object_is_centred(scene):
     moved = centring.target_pos - target
     assert np.linalg.norm(moved) == pytest.approx(0.005) and abs(moved[2]) < 1e-5  # M_P, in the pads' plane
     assert gap() < before  # toward the object's centre
-    centring.offset_in_pad_plane = lambda: [(0.004, np.array([1.0, 0, 0])), (-0.003, np.array([0, 1.0, 0]))]
+    centring.offset_in_pad_plane = lambda point=None: [(0.004, np.array([1.0, 0, 0])), (-0.003, np.array([0, 1.0, 0]))]
     centring.apply(CLOSE_IN_PLACE)
     assert centring.closing  # within 5 mm on both axes: closes
+
+
+def test_top_grasp_centring_is_measured_from_the_target_ahead_of_the_hand(scene):
+    a = _top_adapter(scene, close_centring=0.005)
+    hand_centred = [(0.0, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]
+    target_ahead = [(-0.012, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # the target ran 12 mm past
+    a.offset_in_pad_plane = lambda point=None: hand_centred if point is None else target_ahead
+    before = a.target_pos.copy()
+    a.apply(CLOSE_IN_PLACE)
+    assert not a.closing  # the hand is centred, its target is not: no close yet
+    assert (a.target_pos - before)[0] == pytest.approx(-0.005)  # back toward the object, M_P at most
+    a.offset_in_pad_plane = lambda point=None: hand_centred
+    a.apply(CLOSE_IN_PLACE)
+    assert a.closing
 
 
 def test_top_grasp_centring_gives_up_after_a_bounded_wait(scene):
     from vdemo.deploy.adapter import MAX_CENTRING_DECISIONS
 
     a = _top_adapter(scene, close_centring=0.005)
-    a.offset_in_pad_plane = lambda: [(0.05, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # never reached
+    a.offset_in_pad_plane = lambda point=None: [(0.05, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # never reached
     for _ in range(MAX_CENTRING_DECISIONS):
         a.apply(CLOSE_IN_PLACE)
         assert not a.closing

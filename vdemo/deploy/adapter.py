@@ -97,23 +97,28 @@ class SkillAdapter:
         """Angle of the fingers' pointing direction from straight down."""
         return float(np.rad2deg(geo.tilt_from(self.robot.approach_axis(), np.array([0.0, 0.0, -1.0]))))
 
-    def offset_in_pad_plane(self) -> list[tuple[float, np.ndarray]]:
-        """Object centre minus the end-effector point along the closing axis and across the
-        pads' width (the training frame's x and y), each with that axis in the skill frame."""
+    def offset_in_pad_plane(self, point=None) -> list[tuple[float, np.ndarray]]:
+        """Object centre minus ``point`` (world; default the end-effector point) along the
+        closing axis and across the pads' width (the training frame's x and y), each with that
+        axis in the skill frame."""
         R = geo.quat_to_mat(self.robot.train_frame_quat())
-        d = self.data.xpos[self.body] - self.robot.ee_point()
+        d = self.data.xpos[self.body] - (self.robot.ee_point() if point is None else point)
         return [(float(R[:, i] @ d), self.frame.vec_in(R[:, i])) for i in (0, 1)]
 
     def _centre_before_closing(self, dp):
         """Hold the hand open and slide it in the pads' plane toward the object's centre
         (replacing the policy's motion along those axes, at most M_P a decision in all) until
-        the centre is within ``close_centring`` of the end-effector point on both axes; then
-        close as the policy asked."""
-        offsets = self.offset_in_pad_plane()
-        if all(abs(o) <= self.close_centring for o, _ in offsets) or self.centring_holds >= MAX_CENTRING_DECISIONS:
+        the centre is within ``close_centring`` of the end-effector point, and of its target,
+        on both axes; then close as the policy asked. The correction is measured from the
+        target, which runs ahead of the hand: measured from the hand it overshot (bottle tops
+        closed on nothing one decision after the hand had been found centred)."""
+        hand = self.offset_in_pad_plane()
+        target = self.offset_in_pad_plane(self.frame.pos_out(self.target_pos))
+        centred = all(abs(o) <= self.close_centring for o, _ in [*hand, *target])
+        if centred or self.centring_holds >= MAX_CENTRING_DECISIONS:
             return dp, True
         self.centring_holds += 1
-        for offset, axis in offsets:
+        for offset, axis in target:
             dp = dp + (offset - dp @ axis) * axis
         return geo.clip_norm(dp, self.max_t), False
 
