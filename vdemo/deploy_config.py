@@ -87,7 +87,8 @@ ASSISTS = {
     "pick.side_descend_tilt_deg": "the policy lowers the hand while still turning it; the Panda's long hand "
                                   "lands on the object's top or knocks it over (0: off)",
     "pick.top_close_centring": "the Panda's pads are 17 mm wide (training 22 mm): top grasps closed 11-12 mm "
-                               "off centre and the object pivoted out at place (0: off)",
+                               "off centre and the object pivoted out at place; measured from the hand's "
+                               "target, which runs ahead of the hand (0: off)",
     "pick.top_pick_holds_grip": "the policy opened its grasp of the bottle's shoulder 5-8 decisions after "
                                 "closing (false: off)",
     "place.place_speed_scale": "the full-speed descent tipped stem-held glasses out of the fingers (1: off)",
