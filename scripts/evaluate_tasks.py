@@ -9,7 +9,6 @@ decisions, seconds), table.md and chart.png into the Hydra run folder; while it 
 finished episode is appended to results.partial.csv.
 """
 
-import sys
 from pathlib import Path
 
 import hydra
@@ -18,19 +17,15 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from vdemo.cli import is_user_error
+from vdemo.cli import user_errors
 from vdemo.deploy import evaluation as ev
 from vdemo.deploy_config import register_deploy_configs, validate_evaluate_tasks
 
 
 @hydra.main(config_path="../conf", config_name="evaluate_tasks", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    try:
+    with user_errors():
         validate_evaluate_tasks(cfg)
-    except Exception as err:
-        if not is_user_error(err):
-            raise
-        sys.exit(f"error: {err}")
     out = Path(HydraConfig.get().runtime.output_dir)
     operators: list[dict] = []
     partial = out / "results.partial.csv"  # an episode a row as it ends: a killed run keeps them

@@ -4,14 +4,13 @@
 ``demos.operator=spacemouse`` needs ``pip install -e '.[spacemouse]'`` and the device.
 """
 
-import sys
 import time
 
 import hydra
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from vdemo.cli import is_user_error
+from vdemo.cli import user_errors
 from vdemo.collectors.recorder import record
 from vdemo.config import register_configs, validate
 
@@ -42,13 +41,9 @@ def viewer_hook(cfg):
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    try:
+    with user_errors():
         validate(cfg)
         run(cfg)
-    except Exception as err:
-        if not is_user_error(err):
-            raise
-        sys.exit(f"error: {err}")
 
 
 def run(cfg) -> None:

@@ -15,18 +15,17 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from vdemo.config import ConfigError, register_configs, validate
+from vdemo.cli import user_errors
+from vdemo.config import register_configs, validate
 from vdemo.training.trainer import train
 
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     logging.getLogger("torchrl").setLevel(logging.WARNING)  # its storage set-up notes are not the job's progress
-    try:
+    with user_errors():
         validate(cfg)
         result = train(cfg, Path(HydraConfig.get().runtime.output_dir))
-    except ConfigError as err:
-        sys.exit(f"error: {err}")
     last = result["rows"][-1] if result["rows"] else {}
     print(f"done: {result['updates']} updates, final checkpoint {result['final']}, "
           f"recent success {last.get('success_recent', float('nan')):.3f}")

@@ -9,7 +9,9 @@ the script with their message rather than a traceback.
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
 
+from hydra.errors import ConfigCompositionException
 from omegaconf import DictConfig, OmegaConf
 
 from vdemo.config import ConfigError
@@ -36,16 +38,23 @@ def int_option(opts, key: str, default: int, lo: int | None = None) -> int:
 
 
 def is_user_error(err: BaseException) -> bool:
-    """The project's own errors about input (they all derive from ValueError), and missing files."""
-    return isinstance(err, FileNotFoundError) or (
-        isinstance(err, ValueError) and type(err).__module__.startswith("vdemo.")) or (
-        type(err).__name__ == "ConfigCompositionException")  # Hydra: a misspelt key or a bad value
+    """The project's own errors about input (they all derive from ValueError), missing files,
+    and Hydra's composition errors (a misspelt key, a bad value)."""
+    return isinstance(err, (FileNotFoundError, ConfigCompositionException)) or (
+        isinstance(err, ValueError) and type(err).__module__.startswith("vdemo."))
 
 
-def run_cli(main, argv: list[str]):
+@contextmanager
+def user_errors():
+    """End the script with ``error: <message>`` on a user error; anything else propagates."""
     try:
-        return main(argv)
+        yield
     except Exception as err:
         if not is_user_error(err):
             raise
         sys.exit(f"error: {err}")
+
+
+def run_cli(main, argv: list[str]):
+    with user_errors():
+        return main(argv)
