@@ -105,12 +105,10 @@ def load_tensor_folder(folder: str | Path, allowed: set[str], where: str | None 
     """A ``TensorDict.memmap`` folder read without pickle. ``allowed``: the dotted keys it may
     hold (``"next.reward"``); any other field, or one that is not a plain tensor, is refused."""
     folder = Path(folder)
-    where = where or str(folder)
-    data = _read_level(folder, "", allowed, where)
-    return TensorDict(data["fields"], batch_size=data["shape"])
+    return _read_level(folder, "", allowed, where or str(folder))
 
 
-def _read_level(folder: Path, prefix: str, allowed: set[str], where: str) -> dict:
+def _read_level(folder: Path, prefix: str, allowed: set[str], where: str) -> TensorDict:
     try:
         meta = json.loads((folder / "meta.json").read_text())
     except (OSError, json.JSONDecodeError) as err:
@@ -127,16 +125,12 @@ def _read_level(folder: Path, prefix: str, allowed: set[str], where: str) -> dic
         if entry.get("type") == "TensorDict":
             if not any(a.startswith(dotted + ".") for a in allowed):
                 raise StorageError(f"{where}: unknown field {dotted!r}; refused")
-            fields[key] = TensorDict(**_unpack(_read_level(folder / key, dotted + ".", allowed, where)))
+            fields[key] = _read_level(folder / key, dotted + ".", allowed, where)
             continue
         if dotted not in allowed:
             raise StorageError(f"{where}: unknown field {dotted!r}; refused")
         fields[key] = _read_tensor(folder / f"{key}.memmap", entry, dotted, where)
-    return {"fields": fields, "shape": list(meta["shape"])}
-
-
-def _unpack(level: dict) -> dict:
-    return {"source": level["fields"], "batch_size": level["shape"]}
+    return TensorDict(fields, batch_size=list(meta["shape"]))
 
 
 def _read_tensor(path: Path, entry: dict, key: str, where: str) -> torch.Tensor:

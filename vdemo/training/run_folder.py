@@ -73,19 +73,17 @@ def flat(tree, prefix: str = "") -> dict:
     return {prefix[:-1]: tree}
 
 
-def config_differences(saved: dict, cfg) -> list[str]:
-    """Dotted keys whose values differ between a run's stored config and ``cfg``."""
+def config_differences(saved: dict, cfg) -> list[tuple[str, object, object]]:
+    """(dotted key, stored value, value in ``cfg``) wherever a run's stored config and ``cfg`` differ."""
     old, new = flat(saved), flat(OmegaConf.to_container(cfg, resolve=True))
-    keys = sorted(k for k in set(old) | set(new)
-                  if old.get(k) != new.get(k) and not k.startswith(RESUME_MAY_CHANGE))
-    return keys
+    return [(k, old.get(k), new.get(k)) for k in sorted(set(old) | set(new))
+            if old.get(k) != new.get(k) and not k.startswith(RESUME_MAY_CHANGE)]
 
 
 def check_same_run(saved: dict, cfg, run_dir: Path) -> None:
     diff = config_differences(saved, cfg)
     if diff:
-        shown = ", ".join(f"{k} ({flat(saved).get(k)!r} -> {flat(OmegaConf.to_container(cfg, resolve=True)).get(k)!r})"
-                          for k in diff[:8])
+        shown = ", ".join(f"{k} ({a!r} -> {b!r})" for k, a, b in diff[:8])
         more = f" and {len(diff) - 8} more" if len(diff) > 8 else ""
         raise ConfigError(f"resume=true: the config differs from the run's in {run_dir}: {shown}{more}; "
                           "resume with the run's own config, or start a new run in another folder")
