@@ -75,7 +75,7 @@ class SkillAdapter:
 
     def object_state(self):
         pos = self.frame.pos_in(self.data.xpos[self.body])
-        quat = geo.canonical(self.frame.quat_in(self.data.xquat[self.body]))
+        quat = self.frame.quat_in(self.data.xquat[self.body])  # made canonical where it is observed
         res = np.zeros(6)
         mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self.body, res, 0)
         return pos, quat, self.frame.vec_in(res[3:]), self.frame.vec_in(res[:3])

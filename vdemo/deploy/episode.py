@@ -12,11 +12,10 @@ from vdemo.deploy.arm import Robot
 from vdemo.deploy.objects import sample_object
 from vdemo.deploy.runtime import Runtime
 from vdemo.deploy.tabletop import build_tabletop
-from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.abstraction import BOX, Grid
 from vdemo.planning.problems import clear_and_place_scene, pick_and_place_scene
 from vdemo.skills.policy import SkillController
-from vdemo.skills.repository import build_domain
+from vdemo.skills.repository import domain_and_repository
 
 
 class ScriptedStandIn:
@@ -41,7 +40,7 @@ def make_policies(dcfg, seed: int, repository=None) -> dict:
     """A controller for every learned skill of the repository (``dcfg.skills``): its trained
     policy, or with ``policy=scripted`` the scripted operator of its observation layout."""
     if repository is None:
-        repository = build_domain(compose_plan_config([f"domain={dcfg.task.name}"]).domain, dcfg.skills)[1]
+        repository = domain_and_repository(dcfg.task.name, dcfg.skills)[1]
     policies = {}
     for name, skill in repository.skills.items():
         if skill.kind != "learned":
@@ -80,7 +79,7 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     robot = Robot(rcfg, model, data, spec)
     robot.reset_home()
     mujoco.mj_step(model, data, 50)
-    domain, repository = build_domain(compose_plan_config([f"domain={dcfg.task.name}"]).domain, dcfg.skills)
+    domain, repository = domain_and_repository(dcfg.task.name, dcfg.skills)
     runtime = Runtime(dcfg.runtime, robot, model, data, grid, {n: s for n, (s, _) in layout.items()}, box_xy,
                       policies or make_policies(dcfg, int(dcfg.seed), repository), on_step=on_step,
                       repository=repository, table=dcfg.workspace)

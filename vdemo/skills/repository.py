@@ -28,6 +28,7 @@ import yaml
 from omegaconf import OmegaConf
 
 from vdemo.config import CONF_DIR, config_from_dict, repo_path
+from vdemo.deploy_config import compose_plan_config
 from vdemo.envs.observations import LAYOUTS
 from vdemo.planning import primitives
 from vdemo.planning.domain import (
@@ -194,7 +195,10 @@ def build_domain(domain_cfg, skills_dir) -> tuple[Domain, SkillRepository]:
     return repo.build_domain(data, source), repo
 
 
-def load_domain(name: str, skills_dir: str = "skills") -> Domain:
-    from vdemo.deploy_config import compose_plan_config
+def domain_and_repository(name: str, skills_dir: str = "skills") -> tuple[Domain, SkillRepository]:
+    """The HTN domain ``conf/domain/<name>.yaml`` with the operators of ``skills_dir``."""
+    return build_domain(compose_plan_config([f"domain={name}"]).domain, skills_dir)
 
-    return build_domain(compose_plan_config([f"domain={name}"]).domain, skills_dir)[0]
+
+def load_domain(name: str, skills_dir: str = "skills") -> Domain:
+    return domain_and_repository(name, skills_dir)[0]
