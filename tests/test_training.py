@@ -129,3 +129,33 @@ def test_place_starts_from_a_packaged_grasp_skill(tmp_path):
     states = grasp_states_for_place(cfg, tmp_path, n=2)
     assert states.shape == (2,)
     assert "skills/grasp_and_lift" in (tmp_path / "grasp_states" / "info.json").read_text()
+
+
+@pytest.mark.slow
+def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_path):
+    from conftest import ROOT
+
+    cfg = load_config(["task=grasp", "stage=embodiment", "env=embodiment", *TINY, "algo.ppo.hidden=[512,512,512]"])
+    train(cfg, tmp_path)
+    skill = torch.load(ROOT / "skills/grasp_and_lift/policy.pt", weights_only=True)["policy"]
+    warm = ckpt.load(tmp_path / "phase0_critic_warmup.pt")["agent"]
+    tuned = ckpt.load(tmp_path / "phase1_ppo_bc_embodiment.pt")["agent"]
+    body = [k for k in skill if not k.startswith("norm.")]
+    assert all(torch.equal(warm["policy"][k], skill[k]) for k in body)  # the actor did not learn in the warm-up
+    assert warm["optim"]["state"]  # the critic did
+    assert not all(torch.equal(tuned["policy"][k], skill[k]) for k in body)
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    assert (df[df["phase"] == "critic_warmup"]["bc_weight"] == 0).all()
+
+
+def test_init_from_a_folder_without_weights_names_what_is_missing(tmp_path):
+    (tmp_path / "policy.pt").write_bytes(b"")
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY, f"init_from={tmp_path}"])
+    with pytest.raises(ConfigError, match="normalizer.pt missing"):
+        train(cfg, tmp_path / "run")
+
+
+def test_init_from_a_skill_of_other_sizes_is_refused(tmp_path):
+    cfg = load_config(["task=grasp", "stage=embodiment", *TINY])
+    with pytest.raises(ConfigError, match=r"algo.ppo.hidden=\[32, 32\]"):
+        train(cfg, tmp_path)

@@ -76,11 +76,31 @@ class GraspSignalConfig:
 
 
 @dataclass
+class EmbodimentConfig:
+    """Randomised gripper body (``vdemo/envs/embodiment.py``), drawn each episode when
+    ``enabled``; ranges [low, high] around the training gripper's own values (given first in
+    each comment). Panda hand: pads 17 x 17 mm, hand 0.21 x 0.06 m; Robotiq 2F-85: pads
+    22 x 37.5 mm, friction 0.6-0.7. Off: no draw, so seeded episodes keep."""
+
+    enabled: bool = False
+    pad_half_width: list[float] = field(default_factory=lambda: [0.008, 0.0125])  # 0.011
+    pad_half_length: list[float] = field(default_factory=lambda: [0.008, 0.02])  # 0.02
+    palm_half_x: list[float] = field(default_factory=lambda: [0.045, 0.11])  # 0.045, along closing
+    palm_half_y: list[float] = field(default_factory=lambda: [0.02, 0.035])  # 0.02
+    depth_margin: list[float] = field(default_factory=lambda: [0.002, 0.02])  # 0.01: pad top to palm face
+    pad_friction: list[float] = field(default_factory=lambda: [0.6, 1.2])  # 1.0
+    finger_force: list[float] = field(default_factory=lambda: [35.0, 80.0])  # 60 N
+    hand_mass: list[float] = field(default_factory=lambda: [0.6, 1.6])  # 1.0 kg
+    point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
+
+
+@dataclass
 class EnvConfig:
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
     action: ActionConfig = field(default_factory=ActionConfig)
     world: WorldConfig = field(default_factory=WorldConfig)
     grasp_signal: GraspSignalConfig = field(default_factory=GraspSignalConfig)
+    embodiment: EmbodimentConfig = field(default_factory=EmbodimentConfig)
 
 
 @dataclass
@@ -90,6 +110,7 @@ class PhaseConfig:
     lr: float = 2.5e-4
     gail: bool = True
     bc: bool = False
+    actor: bool = True  # false: only the value function learns (a fresh critic's warm-up)
 
 
 @dataclass
@@ -114,6 +135,9 @@ class TaskConfig:
     # ours, not the paper's: potential-based shaping (Ng et al. 1999), weight x the decrease of
     # the base-to-zone distance per step; 0 keeps the paper's sparse R_place
     place_shaping: float = 0.0
+    # place: the hand stays closed whatever C says; opening is the release operator's, and in
+    # training any opening during place only ended the episode as a failure
+    hold_grip: bool = False
     grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
     # task-specific training: phases (and start) that replace a stage's for this task
     stage_phases: dict[str, list[PhaseConfig]] = field(default_factory=dict)
@@ -361,6 +385,15 @@ def _grasp_types(cfg: DictConfig, key: str):
             raise ConfigError(f"{key} contains {t!r}; allowed: {GRASP_TYPES}")
 
 
+def _embodiment(cfg: DictConfig) -> None:
+    key = "env.embodiment"
+    for name, lo, hi in (("pad_half_width", 0.003, 0.025), ("pad_half_length", 0.004, 0.03),
+                         ("palm_half_x", 0.04, 0.15), ("palm_half_y", 0.01, 0.06), ("depth_margin", 0.0, 0.05),
+                         ("pad_friction", 0.1, 3.0), ("finger_force", 5.0, 500.0), ("hand_mass", 0.05, 10.0)):
+        _interval(cfg, f"{key}.{name}", lo, hi)
+    _range(cfg, f"{key}.point_pad_fraction", 0.0, 1.0)
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` naming the first key whose value cannot work."""
     if cfg.task.name not in TASKS:
@@ -382,6 +415,7 @@ def validate(cfg: DictConfig) -> None:
     _interval(cfg, "env.world.object_diameter", 0.005, 0.05)  # the gripper opens 50 mm
     _interval(cfg, "env.world.object_mass", 1e-3, 5.0)
     _interval(cfg, "stage.object_height", 0.02, 0.3)
+    _embodiment(cfg)
     _interval(cfg, "stage.focus.object_height", 0.02, 0.3)
     _range(cfg, "stage.focus.fraction", 0.0, 1.0)
     _grasp_types(cfg, "stage.focus.grasp_types")
@@ -394,6 +428,8 @@ def validate(cfg: DictConfig) -> None:
     _box(cfg, "env.world.object_low", "env.world.object_high", 2)
     _box(cfg, "env.world.region_low", "env.world.region_high", 3)
     _range(cfg, "task.max_steps", 1, None)
+    if cfg.task.hold_grip and cfg.task.name != "place":
+        raise ConfigError(f"task.hold_grip=true is for the place task; task.name={cfg.task.name!r} must open and close")
     _range(cfg, "task.lift_height", 0.0, 0.3)
     _range(cfg, "task.n_place", 1, None)
     _range(cfg, "task.zone_distance", 0.0, 0.5)

@@ -18,6 +18,10 @@ stage_phases:
   random_height:
     - {name: ppo_gail_bc, frames: 20000000, lr: 2.5e-4, gail: true, bc: true}
     - {name: ppo_gail_1, frames: 20000000, lr: 5.0e-5, gail: true, bc: false}
+  embodiment:   # the fine-tune of the packaged place skill (conf/stage/embodiment.yaml)
+    - {name: critic_warmup, frames: 192000, lr: 1.0e-4, gail: false, bc: false, actor: false}
+    - {name: ppo_bc_embodiment, frames: 1008000, lr: 3.0e-5, gail: false, bc: true}
 stage_init_from:
   random_height: null
+  embodiment: skills/place
 grasp_policy: latest:grasp/random_height   # whose successful grasps give the starts (checkpoint, latest:..., or a skill folder)

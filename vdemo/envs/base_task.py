@@ -16,6 +16,7 @@ from dm_env import specs
 from omegaconf import OmegaConf
 
 from vdemo import geometry as geo
+from vdemo.envs.embodiment import apply_embodiment, sample_embodiment
 from vdemo.envs.observations import Layout
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)
@@ -50,6 +51,7 @@ class GripperTask(base.Task):
         self.success = False
         self.failure = ""
         self._reward = 0.0
+        self.embodiment = None  # the episode's draw when env.embodiment.enabled
 
     # ---- dm_control Task API -----------------------------------------------------
     def action_spec(self, physics):
@@ -70,7 +72,7 @@ class GripperTask(base.Task):
         q = geo.quat_mul(self.target_quat, dq)
         self.target_quat = q / np.linalg.norm(q)
         physics.set_target(self.target_pos, self.target_quat)
-        physics.command_gripper(close)
+        physics.command_gripper(close or self.cfg.task.hold_grip)
 
     def get_observation(self, physics):
         return collections.OrderedDict(
@@ -85,6 +87,12 @@ class GripperTask(base.Task):
         return None
 
     # ---- shared pieces -------------------------------------------------------------
+    def draw_embodiment(self, physics) -> None:
+        """A new gripper body for this episode (``env.embodiment``); off: the model's own."""
+        if self.cfg.env.embodiment.enabled:
+            self.embodiment = sample_embodiment(self.random, self.cfg)
+            apply_embodiment(physics, self.embodiment)
+
     def start_episode(self, physics, ee_pos, quat, opening: float) -> None:
         self.success, self.failure = False, ""
         physics.set_gripper_pose(ee_pos, quat, opening)

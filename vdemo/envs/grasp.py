@@ -32,6 +32,7 @@ class GraspTask(GripperTask):
         self._reward = 0.0
 
     def initialize_episode(self, physics):
+        self.draw_embodiment(physics)
         w, stage = self.cfg.env.world, self.cfg.stage
         types = list(self.cfg.task.grasp_types)
         self.grasp_type = types[self.random.randint(len(types))]

@@ -34,7 +34,7 @@ class TrainingPhysics(Physics):
                 obj_body=body(OBJECT), obj_geom=geom(OBJECT_GEOM), table=geom(TABLE_GEOM),
                 base=gripper_body, target_mocap=m.body_mocapid[body(NAMES.target)],
                 zone_mocap=m.body_mocapid[body(ZONE)],
-                left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad),
+                left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad), palm=geom(NAMES.palm),
                 gripper_geom_set=frozenset(gripper_geoms),
                 base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),
                 fingers_qpos=(jnt(NAMES.left_joint), jnt(NAMES.right_joint)),

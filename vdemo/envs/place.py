@@ -52,6 +52,7 @@ class PlaceTask(GripperTask):
         raise RuntimeError("could not place a target zone in the object area; check task.zone_distance")
 
     def initialize_episode(self, physics):
+        self.draw_embodiment(physics)
         rec = self.states[int(self.random.randint(self.states.batch_size[0]))]
         rec = {k: v.numpy() for k, v in rec.items()}
         physics.set_object(float(rec["object_radius"]), float(rec["object_height"]), float(rec["object_mass"]))

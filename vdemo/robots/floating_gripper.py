@@ -35,6 +35,7 @@ class GripperNames:
     """Names of the MJCF elements the rest of the code looks up; one place only."""
 
     base: str = "gripper_base"
+    palm: str = "palm"
     target: str = "gripper_target"
     weld: str = "gripper_weld"
     left_pad: str = "left_pad"
@@ -64,7 +65,7 @@ def add_floating_gripper(
     base = world.add_body(name=NAMES.base, pos=[0, 0, 0.3 - PAD_CENTER_Z], gravcomp=1)
     base.add_freejoint(name="gripper_free")
     base.add_geom(
-        name="palm", type=mujoco.mjtGeom.mjGEOM_BOX, size=PALM_HALF,
+        name=NAMES.palm, type=mujoco.mjtGeom.mjGEOM_BOX, size=PALM_HALF,
         pos=[0, 0, PALM_HALF[2]], mass=1.0, rgba=[0.25, 0.25, 0.3, 1],
     )
     base.add_site(name="ee_site", pos=[0, 0, PAD_CENTER_Z], size=[0.003] * 3, group=2)

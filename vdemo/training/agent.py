@@ -6,8 +6,12 @@ all of it.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import torch
 
+from vdemo import storage
+from vdemo.config import ConfigError
 from vdemo.objectives.models import (
     RunningNorm,
     make_actor,
@@ -63,6 +67,20 @@ class Agent:
             self.optim.load_state_dict(state["optim"])
             self.bc_optim.load_state_dict(state["bc_optim"])
             self.disc_optim.load_state_dict(state["disc_optim"])
+
+
+def load_skill_weights(agent: Agent, folder: Path) -> None:
+    """Start ``agent`` from a packaged skill's policy and normaliser (``policy.pt``,
+    ``normalizer.pt``): the critic and discriminator stay new, so a fine-tune begins with a
+    phase that trains the critic alone (``actor: false``)."""
+    folder = Path(folder)
+    saved = storage.load_torch(folder / "policy.pt", f"init_from {folder}: policy")
+    hidden = [layer.out_features for layer in agent.policy_net.modules() if isinstance(layer, torch.nn.Linear)][:-1]
+    if saved.get("obs_size") != agent.obs_size or list(saved.get("hidden", [])) != hidden:
+        raise ConfigError(f"init_from={folder}: weights for {saved.get('obs_size')} observation numbers and hidden "
+                         f"{saved.get('hidden')}; this run has {agent.obs_size} and algo.ppo.hidden={hidden}")
+    agent.policy_net.load_state_dict(saved["policy"])
+    agent.norm.load_state_dict(storage.load_torch(folder / "normalizer.pt", f"init_from {folder}: normalizer"))
 
 
 def set_lr(optim: torch.optim.Optimizer, lr: float) -> None:

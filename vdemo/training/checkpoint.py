@@ -33,6 +33,9 @@ def load(path: str | Path) -> dict:
     return saved
 
 
+SKILL_WEIGHTS = ("policy.pt", "normalizer.pt")  # a packaged skill's (vdemo.skills.package)
+
+
 def register_latest(task: str, stage: str, checkpoint: Path) -> None:
     entry = registry_root() / task / stage
     entry.parent.mkdir(parents=True, exist_ok=True)
@@ -40,7 +43,8 @@ def register_latest(task: str, stage: str, checkpoint: Path) -> None:
 
 
 def resolve(spec: str | None) -> Path | None:
-    """``latest:<task>/<stage>`` -> that run's final checkpoint; a path -> itself."""
+    """``latest:<task>/<stage>`` -> that run's final checkpoint; a path -> itself (a checkpoint,
+    or a packaged skill's folder of weights)."""
     if spec is None:
         return None
     if spec.startswith("latest:"):
@@ -53,6 +57,11 @@ def resolve(spec: str | None) -> Path | None:
         path = Path(entry.read_text().strip())
     else:
         path = repo_path(spec)
+    if path.is_dir():
+        missing = [f for f in SKILL_WEIGHTS if not (path / f).is_file()]
+        if missing:
+            raise ConfigError(f"init_from={spec}: folder {path} holds no skill weights ({', '.join(missing)} missing)")
+        return path
     if not path.is_file():
         raise ConfigError(f"init_from={spec}: checkpoint {path} not found")
     return path

@@ -32,7 +32,7 @@ from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losse
 from vdemo.objectives.models import MOVE
 from vdemo.training import checkpoint as ckpt
 from vdemo.training import run_folder
-from vdemo.training.agent import Agent, set_lr
+from vdemo.training.agent import Agent, load_skill_weights, set_lr
 from vdemo.training.place_starts import grasp_states_for_place
 from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
 
@@ -107,7 +107,10 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         print(f"resumed at phase {state['phase']} update {state['update']} ({state['phase_frames']} frames into it)")
     elif init_from is not None:
         source = ckpt.resolve(init_from)
-        agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
+        if source.is_dir():  # a packaged skill's weights: policy and normaliser, a new critic
+            load_skill_weights(agent, source)
+        else:
+            agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
         print(f"initialised from {source}")
     if lessons:
         set_lesson(env, lessons[state["lesson"]])
@@ -191,7 +194,7 @@ def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress
     losses.ppo.clip_epsilon.fill_(clip)
     losses.ppo.entropy_coeff.fill_(linear(algo.ppo.entropy, algo.ppo.entropy_final, progress))
     set_lr(agent.optim, lr)
-    bc_weight = linear(algo.bc.strength, 0.0, progress) if phase.bc else 0.0
+    bc_weight = linear(algo.bc.strength, 0.0, progress) if phase.bc and phase.actor else 0.0
 
     agent.norm.update(batch["observation"])
     env_reward = batch["next", "reward"].clone()
@@ -207,7 +210,7 @@ def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress
         for idx in torch.randperm(flat.batch_size[0]).split(algo.ppo.minibatch):
             mb = flat[idx]
             out = losses.ppo(mb)
-            loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"]
+            loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"] if phase.actor else out["loss_critic"]
             agent.optim.zero_grad()
             loss.backward()
             if c.max_grad_norm > 0:

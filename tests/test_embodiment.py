@@ -1,0 +1,89 @@
+"""The randomised training gripper: draws within the configured ranges, seeded, written into
+the compiled model; off, the model keeps its own body and no draw is made."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from vdemo.config import ConfigError
+from vdemo.envs.make import make_dm_env
+from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF
+
+
+def _reset(cfg, seed):
+    env = make_dm_env(cfg, seed=seed)
+    env.reset()
+    return env
+
+
+def _body(physics):
+    m, ids = physics.model.ptr, physics._ids()
+    pad, palm, act = ids["left_pad"], ids["palm"], ids["actuators"][0]
+    return dict(pad_half_width=m.geom_size[pad, 1], pad_half_length=m.geom_size[pad, 2],
+                palm_half_x=m.geom_size[palm, 0], palm_half_y=m.geom_size[palm, 1],
+                depth_margin=m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
+                pad_friction=m.geom_friction[pad, 0], finger_force=m.actuator_forcerange[act, 1],
+                hand_mass=m.body_mass[ids["base"]], point=m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID)
+
+
+@pytest.mark.parametrize("task", ["grasp", "place"])
+def test_draws_stay_in_their_ranges_and_follow_the_seed(make_cfg, task):
+    cfg = make_cfg(f"task={task}", "env=embodiment")
+    ranges = cfg.env.embodiment
+    bodies = [_body(_reset(cfg, seed).physics) for seed in range(12)]
+    for body in bodies:
+        for key, value in body.items():
+            if key != "point":
+                lo, hi = ranges[key]
+                assert lo - 1e-9 <= value <= hi + 1e-9, key
+    assert len({round(float(b["palm_half_x"]), 6) for b in bodies}) == len(bodies)  # every episode a new hand
+    assert {bool(b["point"]) for b in bodies} == {True, False}  # both contact models drawn
+    assert _body(_reset(cfg, 3).physics) == pytest.approx(bodies[3])
+
+
+def test_off_keeps_the_training_gripper_and_draws_nothing(make_cfg):
+    cfg = make_cfg("task=grasp")
+    env = _reset(cfg, 0)
+    fresh = make_dm_env(cfg, seed=0).physics
+    assert _body(env.physics) == pytest.approx(_body(fresh))
+    assert env.task.embodiment is None
+
+
+def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
+    """The palm's new size is what the collision sees: a wide palm lowered beside the object
+    touches it, the training palm does not."""
+    cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.palm_half_x=[0.11,0.11]",
+                   "env.embodiment.depth_margin=[0.002,0.002]")
+    env = _reset(cfg, 0)
+    p = env.physics
+    obj, _ = p.object_pose()
+    r, h = p.object_size()
+    # hand pointing down, its fingers beside the object along y, its palm face 1 cm under the top
+    ee = obj + np.array([0.08, 0.0, h / 2 - 0.01 - env.task.embodiment.usable_depth])
+    p.set_gripper_pose(ee, [1, 0, 0, 0], 0.025)
+    mujoco.mj_forward(p.model.ptr, p.data.ptr)
+    palm = p._ids()["palm"]
+    touching = {(c.geom1, c.geom2) for c in p.data.ptr.contact[: p.data.ptr.ncon]}
+    assert any(palm in pair and p._ids()["obj_geom"] in pair for pair in touching)
+
+
+@pytest.mark.parametrize("key, value", [("pad_half_width", "[0.02,0.01]"), ("finger_force", "[0,10]"),
+                                        ("point_pad_fraction", "1.5")])
+def test_a_bad_range_names_its_key(make_cfg, key, value):
+    with pytest.raises(ConfigError, match=f"env.embodiment.{key}"):
+        make_cfg("task=grasp", f"env.embodiment.{key}={value}")
+
+
+def test_place_can_hold_the_grip_whatever_c_says(make_cfg):
+    from vdemo.envs.grasp_states import load_grasp_states
+    from conftest import ROOT
+
+    states = load_grasp_states(ROOT / "skills/place/grasp_states")
+    for hold, closed in ((True, True), (False, False)):
+        cfg = make_cfg("task=place", f"task.hold_grip={str(hold).lower()}")
+        env = make_dm_env(cfg, seed=0, grasp_states=states)
+        env.reset()
+        env.step(np.array([0, 0, 0, 1, 0, 0, 0, 0.0], np.float32))  # C = 0: open
+        assert env.physics.is_closing() == closed
+    with pytest.raises(ConfigError, match="task.hold_grip"):
+        make_cfg("task=grasp", "task.hold_grip=true")

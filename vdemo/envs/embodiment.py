@@ -1,0 +1,76 @@
+"""Embodiment randomisation: the training gripper's body drawn anew each episode.
+
+A skill learned on one gripper learns that gripper's body: with the Panda's 0.21 m hand it
+lowered the hand while still turning it and landed on the object, with its 17 mm pads it
+closed off centre (docs/design.md, "Deployment rules"). Drawing pad size and contact model,
+the palm behind the fingers, friction, grip force and hand mass from ranges that cover the
+deployed hands makes the skill carry the transfer instead of runtime rules.
+
+The draw writes the compiled model's arrays (sizes, positions, bounding volumes, types,
+friction, force limits, mass) and leaves ``mj_setConst`` to the object resize that follows
+in each episode's start; no library does this for dm_control tasks (dm_control's
+``variation`` module samples MJCF attributes before compiling, a recompile per episode).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF
+
+
+@dataclass(frozen=True)
+class Embodiment:
+    pad_half_width: float
+    pad_half_length: float
+    palm_half_x: float
+    palm_half_y: float
+    depth_margin: float  # pad top to the palm's face
+    pad_friction: float
+    finger_force: float
+    hand_mass: float
+    point_pads: bool
+
+    @property
+    def usable_depth(self) -> float:
+        """End-effector point (pad centres) to the palm's face: how deep an object can sit."""
+        return self.pad_half_length + self.depth_margin
+
+
+def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
+    """One draw from ``env.embodiment``'s ranges (uniform; the contact model by its share)."""
+    e = cfg.env.embodiment
+    u = lambda r: float(random.uniform(r[0], r[1]))
+    return Embodiment(
+        pad_half_width=u(e.pad_half_width), pad_half_length=u(e.pad_half_length),
+        palm_half_x=u(e.palm_half_x), palm_half_y=u(e.palm_half_y), depth_margin=u(e.depth_margin),
+        pad_friction=u(e.pad_friction), finger_force=u(e.finger_force), hand_mass=u(e.hand_mass),
+        point_pads=bool(random.uniform() < e.point_pad_fraction),
+    )
+
+
+def apply_embodiment(physics, e: Embodiment) -> None:
+    """Write ``e`` into ``physics``'s model; the caller runs ``mj_setConst`` (``set_object``)."""
+    m, ids = physics.model.ptr, physics._ids()
+    pad_size = np.array([PAD_HALF[0], e.pad_half_width, e.pad_half_length])
+    kind = mujoco.mjtGeom.mjGEOM_ELLIPSOID if e.point_pads else mujoco.mjtGeom.mjGEOM_BOX
+    for g in (ids["left_pad"], ids["right_pad"]):
+        m.geom_type[g] = kind
+        m.geom_size[g] = pad_size
+        m.geom_rbound[g] = pad_size.max() if e.point_pads else np.linalg.norm(pad_size)
+        m.geom_aabb[g] = [0, 0, 0, *pad_size]
+        m.geom_friction[g, 0] = e.pad_friction
+    palm = ids["palm"]
+    palm_size = np.array([e.palm_half_x, e.palm_half_y, PALM_HALF[2]])
+    m.geom_size[palm] = palm_size
+    m.geom_pos[palm] = [0.0, 0.0, PAD_CENTER_Z + e.usable_depth + PALM_HALF[2]]
+    m.geom_rbound[palm] = np.linalg.norm(palm_size)
+    m.geom_aabb[palm] = [0, 0, 0, *palm_size]
+    for a in ids["actuators"]:
+        m.actuator_forcerange[a] = [-e.finger_force, e.finger_force]
+    base = ids["base"]
+    m.body_inertia[base] *= e.hand_mass / m.body_mass[base]
+    m.body_mass[base] = e.hand_mass
