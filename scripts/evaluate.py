@@ -4,6 +4,7 @@
     python scripts/evaluate.py checkpoint=runs/x/final.pt episodes=50 seeds=2
     python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
+    python scripts/evaluate.py skill=grasp_and_lift embodiment=random   (gripper bodies drawn per episode)
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
@@ -22,7 +23,8 @@ from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
-           "save")
+           "save", "embodiment")
+EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
 
 
 def output_path(opts, source: Path) -> Path:
@@ -51,7 +53,12 @@ def main(argv: list[str]) -> None:
         source = repo_path(opts.get("skills", "skills")) / opts.get("skill", "grasp_and_lift")
         out = output_path(opts, source)
         policy, cfg = load_skill_policy(source)
+    embodiment = opts.get("embodiment", "trained")
+    if embodiment not in EMBODIMENTS:
+        raise ConfigError(f"embodiment={embodiment}: choose one of {', '.join(EMBODIMENTS)}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))
+    if embodiment != "trained":  # the skill's own ranges (the defaults for skills trained before they existed)
+        cfg.env.embodiment.enabled = embodiment == "random"
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
         from vdemo.envs.grasp_states import load_grasp_states

@@ -146,3 +146,11 @@ def test_a_stored_config_with_the_old_max_attempts_still_loads():
     stored = yaml.safe_load((ROOT / "skills" / "place" / "config.yaml").read_text())
     stored["demos"]["max_attempts"] = 0  # "3 x n" before it became optional
     assert config_from_dict(stored).demos.max_attempts is None
+
+
+def test_a_task_phase_gets_the_schema_defaults(make_cfg):
+    from vdemo.config import stage_plan
+
+    phases, init_from = stage_plan(make_cfg("task=place", "stage=embodiment"))
+    assert [p.actor for p in phases] == [False, True]  # the second phase does not name it
+    assert init_from == "skills/place"

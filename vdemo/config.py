@@ -325,7 +325,8 @@ def stage_plan(cfg) -> tuple[list, str | None]:
         init_from = cfg.init_from
     if len(phases) == 0:
         raise ConfigError(f"stage {name} has no phases for task {cfg.task.name}")
-    return list(phases), init_from
+    # OmegaConf leaves a task.stage_phases entry's missing keys unset: the schema's defaults fill them
+    return [OmegaConf.merge(OmegaConf.structured(PhaseConfig), p) for p in phases], init_from
 
 
 def config_from_dict(data: dict) -> DictConfig:

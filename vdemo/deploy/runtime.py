@@ -343,9 +343,10 @@ class Runtime:
                 return False, "dropped"
             return None
 
-        # in training any opening during place ends the episode as a failure, so the place
-        # skill's grip output carries no task information; the plan's release opens the hand
-        ok, reason = self._run_policy(op, adapter, done, self.cfg.place.steps, hold_grip=self.cfg.place.place_holds_grip)
+        # a skill trained with task.hold_grip keeps the hand closed as in its training world (the
+        # plan's release opens it); place_holds_grip does the same for a skill trained without
+        hold = trained.task.hold_grip or self.cfg.place.place_holds_grip
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.place.steps, hold_grip=hold)
         self.robot_at = loc2 if ok else self.robot_at
         if reason == "dropped":  # out of the hand: a replan reads where it lies
             self.held = None
