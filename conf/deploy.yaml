@@ -38,7 +38,7 @@ runtime:
     approach_clearance: 0.08  # pickUp starts at least this far above the object's top
     grasp_yaw: clearance      # top pickUp: clearance turns the open hand clear of neighbours; keep
     miss_patience: 60         # pickUp fails after this many decisions closed on nothing (0: never)
-    side_descend_tilt_deg: 45.0 # ASSIST side pickUp: no descent until the hand has turned this far from down (0: off)
+    side_descend_in_band: true  # ASSIST side pickUp: no descent until the hand is in the skill's side grasp band (false: off)
     top_close_centring: 0.005 # ASSIST top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
     top_pick_holds_grip: true # ASSIST top pickUp: the hand stays closed once both pads hold the object
   place:                      # learned skills of the place layout (place)

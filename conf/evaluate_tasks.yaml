@@ -11,4 +11,5 @@ objects: [cylinder, wine_glass, cube, water_bottle]
 modes: [top, lat]
 obstacle_counts: [1, 2, 3, 4, 5]
 seeds: 5
+first_seed: 0                 # seeds first_seed .. first_seed + seeds - 1
 episodes: 10                  # per seed: the paper's 10 x 5

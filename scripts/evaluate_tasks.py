@@ -37,11 +37,11 @@ def main(cfg: DictConfig) -> None:
         total = len(cfg.objects) * len(cfg.modes) * cfg.seeds * cfg.episodes
         bar = tqdm(total=total, desc="pick_and_place")
         df = ev.pick_and_place_rows(cfg, list(cfg.objects), list(cfg.modes), cfg.seeds, cfg.episodes,
-                                    progress=keep, operators=operators)
+                                    progress=keep, operators=operators, first_seed=cfg.first_seed)
     elif cfg.experiment == "clear_and_place":
         bar = tqdm(total=len(cfg.obstacle_counts) * cfg.seeds * cfg.episodes, desc="clear_and_place")
         df = ev.clear_and_place_rows(cfg, list(cfg.obstacle_counts), cfg.seeds, cfg.episodes,
-                                     progress=keep, operators=operators)
+                                     progress=keep, operators=operators, first_seed=cfg.first_seed)
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()

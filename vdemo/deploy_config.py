@@ -49,7 +49,7 @@ class PickConfig:
     approach_clearance: float = MISSING
     grasp_yaw: str = MISSING
     miss_patience: int = MISSING
-    side_descend_tilt_deg: float = MISSING
+    side_descend_in_band: bool = MISSING
     top_close_centring: float = MISSING
     top_pick_holds_grip: bool = MISSING
 
@@ -84,8 +84,10 @@ class RuntimeConfig:
 # Rules that override a policy decision, tuned on the Panda: debts of the transfer, each with
 # the failure it was added for (docs/results.md, "Deployment on the Panda"). Off values in brackets.
 ASSISTS = {
-    "pick.side_descend_tilt_deg": "the policy lowers the hand while still turning it; the Panda's long hand "
-                                  "lands on the object's top or knocks it over (0: off)",
+    "pick.side_descend_in_band": "the policy lowered the Panda's hand beside the object while still turning it, "
+                                 "closed at 25-30 deg from down (outside the side grasp's band) and knocked it "
+                                 "over; the hand now holds its height until it is within the band the skill was "
+                                 "trained to grasp in, 90 - task.side_max_tilt_deg from down (false: off)",
     "pick.top_close_centring": "the Panda's pads are 17 mm wide (training 22 mm): top grasps closed 11-12 mm "
                                "off centre and the object pivoted out at place; measured from the hand's "
                                "target, which runs ahead of the hand (0: off)",
@@ -141,6 +143,7 @@ class EvaluateTasksConfig(DeployConfig):
     obstacle_counts: list[int] = MISSING
     seeds: int = MISSING
     episodes: int = MISSING
+    first_seed: int = 0  # seeds first_seed .. first_seed + seeds - 1 (choose settings on seeds the report does not use)
 
 
 @dataclass
@@ -210,11 +213,10 @@ def validate_runtime(cfg: DictConfig) -> None:
                                                  "reach_tolerance", "approach_height", "carry_height")))
     _positive(cfg, f"{r}.place.drop_distance")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
-              f"{r}.pick.approach_clearance", f"{r}.pick.side_descend_tilt_deg", f"{r}.pick.top_close_centring",
+              f"{r}.pick.approach_clearance", f"{r}.pick.top_close_centring",
               f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
     _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")
     _check(cfg, f"{r}.place.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
-    _check(cfg, f"{r}.pick.side_descend_tilt_deg", lambda v: v <= 90, "must be <= 90")
     _one_of(cfg, f"{r}.pick.grasp_yaw", ("clearance", "keep"))
     _one_of(cfg, f"{r}.place.region", ("box", "zone"))
     validate_workspace(cfg)
@@ -249,6 +251,7 @@ def validate_evaluate_tasks(cfg: DictConfig) -> None:
     _one_of(cfg, "modes", MODES)
     _at_least(cfg, 0, "obstacle_counts")
     _at_least(cfg, 1, "seeds", "episodes")
+    _at_least(cfg, 0, "first_seed")
     for key in ("objects", "modes", "obstacle_counts"):
         if len(OmegaConf.select(cfg, key)) == 0:
             raise ConfigError(f"{key} is empty")

@@ -50,11 +50,12 @@ def operator_rows(episode: dict, result: dict) -> list[dict]:
             for i, o in enumerate(result["outcomes"])]
 
 
-def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progress=None, operators=None) -> pd.DataFrame:
+def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progress=None, operators=None,
+                        first_seed: int = 0) -> pd.DataFrame:
     rows = []
     for obj in objects:
         for mode in modes:
-            for seed in range(seeds):
+            for seed in range(first_seed, first_seed + seeds):
                 for ep in range(episodes):
                     cfg = dcfg.copy()
                     cfg.task.name, cfg.object, cfg.mode, cfg.seed = "pick_and_place", obj, mode, seed * 1000 + ep
@@ -70,10 +71,11 @@ def pick_and_place_rows(dcfg, objects, modes, seeds: int, episodes: int, progres
     return pd.DataFrame(rows)
 
 
-def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None, operators=None) -> pd.DataFrame:
+def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None, operators=None,
+                         first_seed: int = 0) -> pd.DataFrame:
     rows = []
     for n in counts:
-        for seed in range(seeds):
+        for seed in range(first_seed, first_seed + seeds):
             for ep in range(episodes):
                 cfg = dcfg.copy()
                 cfg.task.name, cfg.obstacles, cfg.seed = "clear_and_place", n, seed * 1000 + ep

@@ -265,7 +265,7 @@ class Runtime:
                                max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
                                control_timestep=trained.env.physics.control_timestep,
-                               descend_min_tilt_deg=0.0 if mode == "top" else self.cfg.pick.side_descend_tilt_deg,
+                               descend_min_tilt_deg=self._side_band_deg(trained) if mode != "top" else 0.0,
                                close_centring=self.cfg.pick.top_close_centring if mode == "top" else 0.0,
                                hold_when_grasped=mode == "top" and self.cfg.pick.top_pick_holds_grip)
 
@@ -289,6 +289,11 @@ class Runtime:
         if ok:
             self.held = obj
         return ok, reason
+
+    def _side_band_deg(self, trained) -> float:
+        """``pick.side_descend_in_band``: the tilt from down where the skill's side grasps begin
+        (its task.side_max_tilt_deg from horizontal), below which the hand keeps its height."""
+        return 90.0 - float(trained.task.side_max_tilt_deg) if self.cfg.pick.side_descend_in_band else 0.0
 
     def _top_grasp_quat(self, obj: str) -> np.ndarray:
         """The hand turned about the vertical so that its open footprint clears the objects
