@@ -23,7 +23,7 @@ def _body(physics):
                 palm_half_x=m.geom_size[palm, 0], palm_half_y=m.geom_size[palm, 1],
                 depth_margin=m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
                 pad_friction=m.geom_friction[pad, 0], finger_force=m.actuator_forcerange[act, 1],
-                hand_mass=m.body_mass[ids["base"]], point=m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID)
+                hand_mass=m.body_mass[ids["base"]], weld_timeconst=m.eq_solref[ids["weld"], 0], point=m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID)
 
 
 @pytest.mark.parametrize("task", ["grasp", "place"])

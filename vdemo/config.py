@@ -87,10 +87,15 @@ class EmbodimentConfig:
     pad_half_length: list[float] = field(default_factory=lambda: [0.008, 0.02])  # 0.02
     palm_half_x: list[float] = field(default_factory=lambda: [0.045, 0.11])  # 0.045, along closing
     palm_half_y: list[float] = field(default_factory=lambda: [0.02, 0.035])  # 0.02
-    depth_margin: list[float] = field(default_factory=lambda: [0.002, 0.02])  # 0.01: pad top to palm face
+    # pad top to palm face; deep hands (the 2F-85's links are 20 mm behind its pad centre, its
+    # base 41 mm) with short pads leave room to push an object past the pads
+    depth_margin: list[float] = field(default_factory=lambda: [0.002, 0.04])  # 0.01
     pad_friction: list[float] = field(default_factory=lambda: [0.6, 1.2])  # 1.0
     finger_force: list[float] = field(default_factory=lambda: [35.0, 80.0])  # 60 N
     hand_mass: list[float] = field(default_factory=lambda: [0.6, 1.6])  # 1.0 kg
+    # weld time constant (s): how far the hand trails its target, 1.9-9.7 mm at M_P; the arms
+    # trail theirs by 3-8 mm (Panda descending at M_P: 8 mm), the training gripper by 1.9
+    weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.06])  # 0.02
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
 
 
@@ -390,7 +395,8 @@ def _embodiment(cfg: DictConfig) -> None:
     key = "env.embodiment"
     for name, lo, hi in (("pad_half_width", 0.003, 0.025), ("pad_half_length", 0.004, 0.03),
                          ("palm_half_x", 0.04, 0.15), ("palm_half_y", 0.01, 0.06), ("depth_margin", 0.0, 0.05),
-                         ("pad_friction", 0.1, 3.0), ("finger_force", 5.0, 500.0), ("hand_mass", 0.05, 10.0)):
+                         ("pad_friction", 0.1, 3.0), ("finger_force", 5.0, 500.0), ("hand_mass", 0.05, 10.0),
+                         ("weld_timeconst", 0.005, 0.2)):
         _interval(cfg, f"{key}.{name}", lo, hi)
     _range(cfg, f"{key}.point_pad_fraction", 0.0, 1.0)
 

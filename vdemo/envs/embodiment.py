@@ -1,10 +1,12 @@
-"""Embodiment randomisation: the training gripper's body drawn anew each episode.
+"""Embodiment randomisation: the training gripper's body and tracking drawn anew each episode.
 
 A skill learned on one gripper learns that gripper's body: with the Panda's 0.21 m hand it
 lowered the hand while still turning it and landed on the object, with its 17 mm pads it
-closed off centre (docs/design.md, "Deployment rules"). Drawing pad size and contact model,
-the palm behind the fingers, friction, grip force and hand mass from ranges that cover the
-deployed hands makes the skill carry the transfer instead of runtime rules.
+closed off centre, and the arms trail their targets 2-4x further than the training gripper,
+so a hand that the policy stopped runs on into the object (docs/design.md, "Deployment
+rules"). Drawing pad size and contact model, the palm behind the fingers, friction, grip
+force, hand mass and the weld's time constant from ranges that cover the deployed hands
+makes the skill carry the transfer instead of runtime rules.
 
 The draw writes the compiled model's arrays (sizes, positions, bounding volumes, types,
 friction, force limits, mass) and leaves ``mj_setConst`` to the object resize that follows
@@ -32,6 +34,7 @@ class Embodiment:
     pad_friction: float
     finger_force: float
     hand_mass: float
+    weld_timeconst: float  # how far the hand trails its target
     point_pads: bool
 
     @property
@@ -48,7 +51,7 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
         pad_half_width=u(e.pad_half_width), pad_half_length=u(e.pad_half_length),
         palm_half_x=u(e.palm_half_x), palm_half_y=u(e.palm_half_y), depth_margin=u(e.depth_margin),
         pad_friction=u(e.pad_friction), finger_force=u(e.finger_force), hand_mass=u(e.hand_mass),
-        point_pads=bool(random.uniform() < e.point_pad_fraction),
+        weld_timeconst=u(e.weld_timeconst), point_pads=bool(random.uniform() < e.point_pad_fraction),
     )
 
 
@@ -74,3 +77,4 @@ def apply_embodiment(physics, e: Embodiment) -> None:
     base = ids["base"]
     m.body_inertia[base] *= e.hand_mass / m.body_mass[base]
     m.body_mass[base] = e.hand_mass
+    m.eq_solref[ids["weld"], 0] = e.weld_timeconst

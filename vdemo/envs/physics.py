@@ -32,7 +32,8 @@ class TrainingPhysics(Physics):
             }
             self._id_cache = dict(
                 obj_body=body(OBJECT), obj_geom=geom(OBJECT_GEOM), table=geom(TABLE_GEOM),
-                base=gripper_body, target_mocap=m.body_mocapid[body(NAMES.target)],
+                base=gripper_body, weld=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, NAMES.weld),
+                target_mocap=m.body_mocapid[body(NAMES.target)],
                 zone_mocap=m.body_mocapid[body(ZONE)],
                 left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad), palm=geom(NAMES.palm),
                 gripper_geom_set=frozenset(gripper_geoms),
