@@ -17,7 +17,7 @@ import sys
 
 from vdemo.cli import parse_options, run_cli
 from vdemo.config import ConfigError, repo_path
-from vdemo.skills.package import package_run
+from vdemo.skills.package import lineage_curves, package_run
 
 
 def main(argv: list[str]) -> None:
@@ -28,8 +28,7 @@ def main(argv: list[str]) -> None:
     skill_dir = repo_path(opts.get("out") or f"skills/{opts.skill}")
 
     def plot(folder):  # inside the new folder, before it replaces the old one
-        names = [f"metrics_{i}_{run.name}.csv" for i, run in enumerate(runs)]
-        curves = [folder / n if (folder / n).is_file() else folder.parent / n for n in names]  # shared stages: the skill's
+        curves = lineage_curves(folder)
         subprocess.run([sys.executable, str(repo_path("scripts/plot_training.py")), *map(str, curves),
                         f"out={folder / 'training_curves.png'}"], check=True)
     out = package_run(runs, skill_dir, weights=repo_path(opts.checkpoint) if opts.get("checkpoint") else None,

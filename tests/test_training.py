@@ -147,6 +147,24 @@ def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_p
     df = pd.read_csv(tmp_path / "metrics.csv")
     assert (df[df["phase"] == "critic_warmup"]["bc_weight"] == 0).all()
 
+    # packaged, the fine-tune continues the skill's history; files of the old weights go
+    import json
+    import shutil
+
+    from vdemo.skills.package import package_run
+
+    skill = tmp_path / "skill"
+    shutil.copytree(ROOT / "skills/grasp_and_lift", skill, ignore=shutil.ignore_patterns("top"))
+    (skill / "skill.yaml").write_text((skill / "skill.yaml").read_text().replace("by_grasp_type:\n    top: top\n", ""))
+    before = json.loads((skill / "metrics.json").read_text())
+    package_run([tmp_path], skill)
+    after = json.loads((skill / "metrics.json").read_text())
+    assert after["fine_tuned_from"] == "grasp_and_lift"
+    assert after["phases"][: len(before["phases"])] == before["phases"]
+    assert after["total_frames"] == before["total_frames"] + 1024
+    assert (skill / f"metrics_{len(list((ROOT / 'skills/grasp_and_lift').glob('metrics_*.csv')))}_{tmp_path.name}.csv").is_file()
+    assert not (skill / "policy.onnx").exists() and not (skill / "evaluation.json").exists()
+
 
 def test_init_from_a_folder_without_weights_names_what_is_missing(tmp_path):
     (tmp_path / "policy.pt").write_bytes(b"")

@@ -15,7 +15,7 @@ import yaml
 from omegaconf import OmegaConf
 
 from vdemo import storage
-from vdemo.config import GRASP_TYPES
+from vdemo.config import GRASP_TYPES, config_from_dict, repo_path, stage_plan
 from vdemo.skills.repository import ARTIFACTS, SPEC
 
 
@@ -31,6 +31,32 @@ def stage_summary(run_dirs: list[Path], frames: list) -> dict:
                            "final_episode_reward": float(g["episode_reward"].tail(3).mean())})
         total_wall += previous
     return {"phases": stages, "total_frames": sum(st["frames"] for st in stages), "total_wall_time_s": total_wall}
+
+
+def _index(path: Path) -> int:
+    return int(path.name.split("_")[1])
+
+
+def lineage_curves(folder: Path) -> list[Path]:
+    """The metrics files of the weights in ``folder``, in training order: its own, and for a
+    grasp type's sub-folder the skill's earlier stages that it shares (packaged once)."""
+    folder = Path(folder)
+    own = sorted(folder.glob("metrics_*.csv"), key=_index)
+    if (folder.parent / SPEC).is_file() and own:
+        shared = [p for p in folder.parent.glob("metrics_*.csv") if _index(p) < _index(own[0])]
+        own = sorted(shared, key=_index) + own
+    return own
+
+
+def _fine_tuned_from(run_dir: Path) -> Path | None:
+    """The packaged skill folder a run started from (``init_from`` naming a folder of skill
+    weights with its metrics), or None."""
+    cfg = config_from_dict(storage.load_torch(Path(run_dir) / "final.pt", "checkpoint")["config"])
+    source = stage_plan(cfg)[1]
+    if not isinstance(source, str) or source.startswith("latest:"):
+        return None
+    folder = repo_path(source)
+    return folder if folder.is_dir() and (folder / ARTIFACTS["metrics"]).is_file() else None
 
 
 def package_run(run_dirs: list[Path], skill_dir: Path, weights: Path | None = None, grasp_type: str | None = None,
@@ -76,16 +102,28 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
                 "hidden": list(final["config"]["algo"]["ppo"]["hidden"])}, out / ARTIFACTS["policy"])
     torch.save(agent["norm"], out / ARTIFACTS["normalizer"])
     (out / ARTIFACTS["config"]).write_text(OmegaConf.to_yaml(OmegaConf.create(final["config"])))
+    for stale in (*out.glob("evaluation*.json"), out / "policy.onnx", Path(skill_dir) / "evaluation.json"):
+        stale.unlink(missing_ok=True)  # they describe the weights being replaced
     frames = [pd.read_csv(Path(run) / "metrics.csv") for run in run_dirs]
     if weights is not None:
         frames[-1] = frames[-1][frames[-1]["update"] <= final["state"]["update"]]
-    for i, (run, df) in enumerate(zip(run_dirs, frames)):
+    inherited = _fine_tuned_from(run_dirs[0])
+    first = len(list(inherited.glob("metrics_*.csv"))) if inherited is not None else 0
+    if inherited is None:
+        for old in out.glob("metrics_*.csv"):
+            old.unlink()
+    for i, (run, df) in enumerate(zip(run_dirs, frames), start=first):
         path = out / f"metrics_{i}_{Path(run).name}.csv"
         df.to_csv(path, index=False)
         shared = skill_dir / path.name  # a grasp type's stages that the skill's own weights share
         if grasp_type is not None and shared.is_file() and shared.read_bytes() == path.read_bytes():
             path.unlink()
     metrics = stage_summary(run_dirs, frames)
+    if inherited is not None:  # a fine-tune: the stages of the skill it started from come first
+        before = json.loads((inherited / ARTIFACTS["metrics"]).read_text())
+        metrics = {"phases": before["phases"] + metrics["phases"], "fine_tuned_from": str(inherited.name),
+                   "total_frames": before["total_frames"] + metrics["total_frames"],
+                   "total_wall_time_s": before["total_wall_time_s"] + metrics["total_wall_time_s"]}
     if weights is not None:
         metrics["weights"] = f"{Path(weights).parent.name}/{Path(weights).name}"  # run folder / snapshot
     (out / ARTIFACTS["metrics"]).write_text(json.dumps(metrics, indent=1))
