@@ -27,6 +27,7 @@ runtime:
     move_speed: 0.01          # m per decision for predefined moves
     carry_speed: 0.0025       # ... and for moves that carry a held object (5 cm/s)
     carry_noslip_iterations: 5  # MuJoCo noslip post-pass while carrying: no frictional creep
+    velocity_feedforward: true  # arm servo targets lead by the servo's lag (kd / kp, from the model) x the IK velocity
     turn_speed_deg: 3.0       # degrees per decision for predefined turns
     turn_tolerance_deg: 3.0   # a move has arrived once within this of its orientation
     reach_tolerance: 0.01
@@ -43,6 +44,7 @@ runtime:
     top_pick_holds_grip: true # ASSIST top pickUp: the hand stays closed once both pads hold the object
   place:                      # learned skills of the place layout (place)
     steps: 400
+    approach: above           # trained: start where the skill's training episodes start (its zone_distance from the box); above: over the box
     region: box               # box: object wholly on the box floor (the effect (at ?o box)); zone: the skill's zone
     drop_distance: 0.02       # "dropped" once G is lost and the object moved this far relative to the hand
     place_speed_scale: 0.5    # ASSIST place moves at this fraction of the skill's M_P and M_theta (1: as trained)

@@ -162,7 +162,8 @@ def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_p
     assert after["fine_tuned_from"] == "grasp_and_lift"
     assert after["phases"][: len(before["phases"])] == before["phases"]
     assert after["total_frames"] == before["total_frames"] + 1024
-    assert (skill / f"metrics_{len(list((ROOT / 'skills/grasp_and_lift').glob('metrics_*.csv')))}_{tmp_path.name}.csv").is_file()
+    last = max(int(p.name.split("_")[1]) for p in (ROOT / "skills/grasp_and_lift").glob("metrics_*.csv"))
+    assert (skill / f"metrics_{last + 1}_{tmp_path.name}.csv").is_file()
     assert not (skill / "policy.onnx").exists() and not (skill / "evaluation.json").exists()
 
 

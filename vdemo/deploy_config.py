@@ -35,6 +35,7 @@ class MotionConfig:
     move_speed: float = MISSING
     carry_speed: float = MISSING
     carry_noslip_iterations: int = MISSING
+    velocity_feedforward: bool = MISSING
     turn_speed_deg: float = MISSING
     turn_tolerance_deg: float = MISSING
     reach_tolerance: float = MISSING
@@ -61,6 +62,7 @@ class PlaceConfig:
     drop_distance: float = MISSING
     place_speed_scale: float = MISSING
     place_holds_grip: bool = MISSING
+    approach: str = MISSING
 
 
 @dataclass
@@ -219,6 +221,7 @@ def validate_runtime(cfg: DictConfig) -> None:
     _check(cfg, f"{r}.place.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
     _one_of(cfg, f"{r}.pick.grasp_yaw", ("clearance", "keep"))
     _one_of(cfg, f"{r}.place.region", ("box", "zone"))
+    _one_of(cfg, f"{r}.place.approach", ("trained", "above"))
     validate_workspace(cfg)
 
 

@@ -142,5 +142,5 @@ class SkillAdapter:
         self.robot.command_gripper(close)
         err = self.robot.solve_ik(self.frame.pos_out(self.target_pos),
                                   self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat)), self.dt)
-        mujoco.mj_step(self.model, self.data, self.substeps)
+        self.robot.step(self.substeps)
         return err

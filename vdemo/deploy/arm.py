@@ -185,6 +185,18 @@ class Robot:
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
         self.q_target = None  # arm joint targets
+        # velocity feed-forward (``velocity_feedforward``, ``step``): a position servo, force =
+        # kp (ctrl - q) - kd qdot (+ joint damping), trails a target moving at v by
+        # (kd + damping) / kp x v (the Panda's 0.1 s: 8 mm at the skills' 0.1 m/s, where the
+        # training gripper trails 1.9 mm); the setpoint leads by that time x the target's
+        # velocity, a PD with velocity reference. From the model's gains, nothing tuned.
+        acts = self.ids.arm_actuators
+        kp = model.actuator_gainprm[acts, 0]
+        self._servo_lead = (-model.actuator_biasprm[acts, 2] + model.dof_damping[self.ids.arm_dofs]) / kp
+        self._ctrl_range = np.where(model.actuator_ctrllimited[acts][:, None] > 0, model.actuator_ctrlrange[acts],
+                                    [-np.inf, np.inf])
+        self.velocity_feedforward = False
+        self._q_from = None  # the servo targets before the last IK solve
         approach, closing = np.asarray(rcfg.approach_axis, float), np.asarray(rcfg.closing_axis, float)
         # training gripper base axes in ee_body coordinates: x = closing, z = -approach
         z = -approach / np.linalg.norm(approach)
@@ -248,6 +260,7 @@ class Robot:
         self.command_gripper(False)
         mujoco.mj_forward(self.model, self.data)
         self.q_target = self.data.qpos[self.ids.arm_qpos].copy()
+        self._q_from = None
 
     def ee_point(self) -> np.ndarray:
         """Midpoint between the finger pads (the policy's end-effector point)."""
@@ -324,6 +337,23 @@ class Robot:
             err = float(np.linalg.norm(self.ee_task.compute_error(self.configuration)[:3]))
             if err < 1e-4:
                 break
+        self._q_from = q[self._ik_arm].copy()
         self.q_target = self.configuration.q[self._ik_arm].copy()
         self.data.ctrl[self.ids.arm_actuators] = self.q_target
         return err
+
+    def step(self, substeps: int) -> None:
+        """Advance the physics one decision. With ``velocity_feedforward`` the servo setpoints
+        move from the last targets to the new ones across the decision, each led by its
+        servo's lag times the targets' velocity: a setpoint that jumped, led, at the decision
+        start swung the hand at 10 m/s^2 and threw a held cylinder out of the 2F-85."""
+        if not self.velocity_feedforward or self._q_from is None:
+            mujoco.mj_step(self.model, self.data, substeps)
+            return
+        q0, q1 = self._q_from, self.q_target
+        lead = self._servo_lead * (q1 - q0) / (substeps * self.model.opt.timestep)
+        lo, hi = self._ctrl_range.T
+        for i in range(substeps):
+            self.data.ctrl[self.ids.arm_actuators] = np.clip(q0 + (i + 1) / substeps * (q1 - q0) + lead, lo, hi)
+            mujoco.mj_step(self.model, self.data)
+        self._q_from = q1.copy()

@@ -22,6 +22,7 @@ from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
 from vdemo.envs.observations import base_centre, lifted, set_down, within_zone
 from vdemo.planning.abstraction import (
     BOX,
+    BOX_APPROACH,
     DISPOSAL,
     Abstraction,
     Grid,
@@ -67,6 +68,8 @@ class Runtime:
         self.grid, self.objects, self.box_xy, self.policies = grid, objects, tuple(box_xy), policies
         self.repository, self.domain, self.table = repository, None, table
         self._period = None
+        if robot is not None:  # the arm's servo targets lead by its lag (motion.velocity_feedforward)
+            robot.velocity_feedforward = bool(dcfg.motion.velocity_feedforward)
         self.robot_at = "home"
         self.held: str | None = None
         self.on_step = on_step
@@ -103,7 +106,7 @@ class Runtime:
 
     # ---- motions ---------------------------------------------------------------------
     def _decide(self):
-        mujoco.mj_step(self.model, self.data, max(1, round(self.control_timestep / self.model.opt.timestep)))
+        self.robot.step(max(1, round(self.control_timestep / self.model.opt.timestep)))
         if self.on_step is not None:
             self.on_step(self)
 
@@ -128,6 +131,19 @@ class Runtime:
                 return True
         return False
 
+    def _place_start(self, box_xy: np.ndarray) -> np.ndarray:
+        """``place.approach=trained``: where the place skill's training episodes start, its
+        task.zone_distance from the zone horizontally (on the way from the hand to the box), at
+        the carry height; over the box, the zone straight below was a start it never saw."""
+        learned = [n for n, sk in self.repository.skills.items() if sk.kind == "learned" and sk.observation_layout == "place"]
+        if len(learned) != 1:
+            raise ExecutionError(f"place.approach=trained needs one learned place skill; the repository has {learned}")
+        distance = float(self.trained(learned[0]).task.zone_distance)
+        away = self.robot.site_pose()[0][:2] - box_xy
+        norm = np.linalg.norm(away)
+        away = away / norm if norm > 1e-6 else np.array([-1.0, 0.0])
+        return np.array([*(box_xy + distance * away), self.cfg.motion.carry_height])
+
     def down_quat(self):
         return self.robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
 
@@ -135,7 +151,9 @@ class Runtime:
         x, y = self.locations[loc]
         if loc == BOX:
             return np.array([x, y, self.cfg.motion.carry_height]), None
-        if loc in ("box_approach", DISPOSAL):
+        if loc == BOX_APPROACH and self.cfg.place.approach == "trained":
+            return self._place_start(np.array([x, y])), None
+        if loc in (BOX_APPROACH, DISPOSAL):
             return np.array([x, y, self.cfg.motion.carry_height]), None
         return np.array([x, y, self.cfg.motion.approach_height]), self.down_quat()
 

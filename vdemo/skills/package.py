@@ -108,7 +108,8 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
     if weights is not None:
         frames[-1] = frames[-1][frames[-1]["update"] <= final["state"]["update"]]
     inherited = _fine_tuned_from(run_dirs[0])
-    first = len(list(inherited.glob("metrics_*.csv"))) if inherited is not None else 0
+    earlier = [_index(p) for p in inherited.glob("metrics_*.csv")] if inherited is not None else []
+    first = max(earlier) + 1 if earlier else 0
     if inherited is None:
         for old in out.glob("metrics_*.csv"):
             old.unlink()
