@@ -143,3 +143,29 @@ def test_a_scripted_pick_and_place_succeeds_on_each_robot(name):
                                  "policy=scripted", "seed=0"])
     result = run_episode(cfg)
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+
+
+@pytest.mark.parametrize("name", ["panda", "panda_2f85"])
+def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
+    """Moving at the skills' 0.1 m/s, a position servo trails its target by its lag (kd / kp
+    x the target's velocity: 8 mm at the Panda's hand); led by that lag, the joints stay on
+    the IK's targets (the Panda's hand within 0.2 mm). Not the Gen3: in this motion its IK
+    itself trails by 7 mm and its joints' trail changes little (0.0045 -> 0.0040 rad)."""
+    trail, hand = {}, {}
+    for ff in (False, True):
+        robot, model, data = scene(compose_robot_config(name))
+        robot.velocity_feedforward = ff
+        down = robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
+        target = robot.site_pose()[0]
+        joints, cartesian = [], []
+        for i in range(40):
+            target = target + np.array([0.0, 0.005, -0.002])
+            robot.solve_ik(target, down, 0.05)
+            robot.step(25)
+            if i >= 20:  # past the start-up
+                joints.append(np.abs(data.qpos[robot.ids.arm_qpos] - robot.q_target).mean())
+                cartesian.append(np.linalg.norm(robot.site_pose()[0] - target))
+        trail[ff], hand[ff] = float(np.mean(joints)), float(np.mean(cartesian))
+    assert trail[True] < 0.1 * trail[False], trail
+    if name == "panda":
+        assert hand[True] < 0.0002 < 0.005 < hand[False], hand
