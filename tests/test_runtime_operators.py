@@ -130,3 +130,26 @@ def test_side_descent_waits_for_the_skills_own_side_band(skills_copy, on, band):
     trained = rt.trained("pickUp")
     assert trained.task.side_max_tilt_deg == 30.0
     assert rt._side_band_deg(trained) == band
+
+
+def test_place_can_start_at_the_skills_own_zone_distance(skills_copy):
+    """``place.approach=trained``: the start lies task.zone_distance from the box, on the hand's side."""
+    import numpy as np
+
+    from vdemo.deploy_config import compose_deploy_config
+
+    class Hand:
+        velocity_feedforward = False
+
+        def site_pose(self):
+            return np.array([0.5, 0.3, 0.2]), None
+
+    domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
+    cfg = compose_deploy_config(["runtime.place.approach=trained"]).runtime
+    rt = Runtime(cfg, Hand(), None, None, None, {}, (0.5, -0.1), {}, repository=repo)
+    rt.locations = {"box_approach": (0.5, -0.1)}
+    pos, quat = rt.location_pose("box_approach")
+    distance = rt.trained("place").task.zone_distance
+    assert quat is None and np.allclose(pos, [0.5, -0.1 + distance, cfg.motion.carry_height])
+    rt.cfg.place.approach = "above"
+    assert np.allclose(rt.location_pose("box_approach")[0], [0.5, -0.1, cfg.motion.carry_height])
