@@ -52,6 +52,13 @@ def test_evaluate_tasks_writes_tables(tmp_path):
     ops = pd.read_csv(tmp_path / "operators.csv")
     assert list(ops["step"].str.split("(").str[0][:5]) == ["move", "pickUp", "move", "place", "release"]
     assert "| cylinder | top |" in (tmp_path / "table.md").read_text() and (tmp_path / "chart.png").is_file()
+    # and as a row of the cross-robot table
+    table = run("scripts/cross_robot_table.py", f"panda={tmp_path}")
+    assert table.returncode == 0, table.stderr
+    ok = int(pd.read_csv(tmp_path / "results.csv")["success"].sum())
+    assert "| robot | cylinder top | all |" in table.stdout and f"| {ok} / 2 |" in table.stdout
+    bad = run("scripts/cross_robot_table.py", f"panda{tmp_path}")
+    assert bad.returncode != 0 and "give label=<run folder>" in bad.stderr
 
 
 def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):

@@ -109,6 +109,22 @@ def pick_and_place_table(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def cross_robot_table(rows: dict[str, pd.DataFrame]) -> str:
+    """Whole-task pick-and-place success, one row per label (a robot, a runtime setting),
+    the object x mode cells as columns: mean over seeds ± 95 % half-width, and the total."""
+    cells = list(dict.fromkeys((o, m) for df in rows.values() for o, m in zip(df["object"], df["mode"])))
+    lines = ["| robot | " + " | ".join(f"{o} {m}" for o, m in cells) + " | all |",
+             "| --- |" + " --- |" * (len(cells) + 1)]
+    for label, df in rows.items():
+        out = []
+        for o, m in cells:
+            g = df[(df["object"] == o) & (df["mode"] == m)]
+            out.append(ci(g.groupby("seed")["success"].mean()) if len(g) else "-")
+        out.append(f"{int(df['success'].sum())} / {len(df)}")
+        lines.append(f"| {label} | " + " | ".join(out) + " |")
+    return "\n".join(lines)
+
+
 def clear_and_place_table(df: pd.DataFrame) -> str:
     lines = ["| obstacles | task success | obstacles cleared | paper (success / cleared) |", "| --- | --- | --- | --- |"]
     for n, g in df.groupby("obstacles"):
