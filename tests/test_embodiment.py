@@ -19,11 +19,12 @@ def _reset(cfg, seed):
 def _body(physics):
     m, ids = physics.model.ptr, physics._ids()
     pad, palm, act = ids["left_pad"], ids["palm"], ids["actuators"][0]
-    return dict(pad_half_width=m.geom_size[pad, 1], pad_half_length=m.geom_size[pad, 2],
-                palm_half_x=m.geom_size[palm, 0], palm_half_y=m.geom_size[palm, 1],
-                depth_margin=m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
-                pad_friction=m.geom_friction[pad, 0], finger_force=m.actuator_forcerange[act, 1],
-                hand_mass=m.body_mass[ids["base"]], weld_timeconst=m.eq_solref[ids["weld"], 0], point=m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID)
+    return {"pad_half_width": m.geom_size[pad, 1], "pad_half_length": m.geom_size[pad, 2],
+            "palm_half_x": m.geom_size[palm, 0], "palm_half_y": m.geom_size[palm, 1],
+            "depth_margin": m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
+            "pad_friction": m.geom_friction[pad, 0], "finger_force": m.actuator_forcerange[act, 1],
+            "hand_mass": m.body_mass[ids["base"]], "weld_timeconst": m.eq_solref[ids["weld"], 0],
+            "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID}
 
 
 @pytest.mark.parametrize("task", ["grasp", "place"])
@@ -57,7 +58,7 @@ def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
     env = _reset(cfg, 0)
     p = env.physics
     obj, _ = p.object_pose()
-    r, h = p.object_size()
+    _, h = p.object_size()
     # hand pointing down, its fingers beside the object along y, its palm face 1 cm under the top
     ee = obj + np.array([0.08, 0.0, h / 2 - 0.01 - env.task.embodiment.usable_depth])
     p.set_gripper_pose(ee, [1, 0, 0, 0], 0.025)
@@ -75,8 +76,8 @@ def test_a_bad_range_names_its_key(make_cfg, key, value):
 
 
 def test_place_can_hold_the_grip_whatever_c_says(make_cfg):
-    from vdemo.envs.grasp_states import load_grasp_states
     from conftest import ROOT
+    from vdemo.envs.grasp_states import load_grasp_states
 
     states = load_grasp_states(ROOT / "skills/place/grasp_states")
     for hold, closed in ((True, True), (False, False)):

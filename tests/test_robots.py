@@ -153,7 +153,7 @@ def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
     itself trails by 7 mm and its joints' trail changes little (0.0045 -> 0.0040 rad)."""
     trail, hand = {}, {}
     for ff in (False, True):
-        robot, model, data = scene(compose_robot_config(name))
+        robot, _, data = scene(compose_robot_config(name))
         robot.velocity_feedforward = ff
         down = robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
         target = robot.site_pose()[0]
@@ -168,4 +168,4 @@ def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
         trail[ff], hand[ff] = float(np.mean(joints)), float(np.mean(cartesian))
     assert trail[True] < 0.1 * trail[False], trail
     if name == "panda":
-        assert hand[True] < 0.0002 < 0.005 < hand[False], hand
+        assert hand[True] < 0.0002 and hand[False] > 0.005, hand

@@ -124,7 +124,7 @@ def test_side_descent_waits_for_the_skills_own_side_band(skills_copy, on, band):
     """No tuned angle: the side grasp band comes from the skill's training config."""
     from vdemo.deploy_config import compose_deploy_config
 
-    domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
+    _, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
     cfg = compose_deploy_config([f"runtime.pick.side_descend_in_band={str(on).lower()}"]).runtime
     rt = Runtime(cfg, None, None, None, None, {}, (0.0, 0.0), {}, repository=repo)
     trained = rt.trained("pickUp")
@@ -144,7 +144,7 @@ def test_place_can_start_at_the_skills_own_zone_distance(skills_copy):
         def site_pose(self):
             return np.array([0.5, 0.3, 0.2]), None
 
-    domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
+    _, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
     cfg = compose_deploy_config(["runtime.place.approach=trained"]).runtime
     rt = Runtime(cfg, Hand(), None, None, None, {}, (0.5, -0.1), {}, repository=repo)
     rt.locations = {"box_approach": (0.5, -0.1)}
