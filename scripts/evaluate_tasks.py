@@ -27,6 +27,7 @@ def main(cfg: DictConfig) -> None:
     with user_errors():
         validate_evaluate_tasks(cfg)
     out = Path(HydraConfig.get().runtime.output_dir)
+    stamp = ev.stamp(cfg.skills, cfg.robot.name)  # the code and skills the episodes run with
     operators: list[dict] = []
     partial = out / "results.partial.csv"  # an episode a row as it ends: a killed run keeps them
 
@@ -45,7 +46,7 @@ def main(cfg: DictConfig) -> None:
     else:
         raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
     bar.close()
-    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=ev.stamp(cfg.skills, cfg.robot.name))
+    table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=stamp)
     partial.unlink(missing_ok=True)
     print(table)
     print(f"wrote {out}/results.csv, operators.csv, table.md, chart.png")

@@ -8,6 +8,7 @@ from conftest import ROOT
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot, RobotConfigError
 from vdemo.deploy.objects import revolution_mesh, sample_object
+from vdemo.deploy.arm import ROBOT_PREFIX
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
@@ -44,7 +45,7 @@ def test_panda_ik_reach_converges(scene):
 def test_finger_pads_come_from_the_config(scene):
     robot, model, *_ = scene
     for pads, body in ((robot.ids.left_pads, "left_finger"), (robot.ids.right_pads, "right_finger")):
-        b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROBOT_PREFIX + body)
         assert len(pads) == 5 and all(model.geom_bodyid[g] == b for g in pads)
 
 

@@ -41,6 +41,9 @@ def menagerie_spec(name: str, entry: str, robot: str) -> mujoco.MjSpec:
                                f"({type(err).__name__}: {str(err)[:200]})") from None
 
 
+ROBOT_PREFIX = "robot/"  # the robot's names in a scene (MuJoCo warns about an empty attach prefix)
+
+
 def part(rcfg, name: str) -> str:
     """A gripper part's name in the composed model (the gripper model's name + the mount prefix)."""
     return f"{rcfg.mount.prefix}{name}" if rcfg.gripper_model is not None else name
@@ -154,7 +157,8 @@ class RobotIds:
 class Robot:
     """Live handle on a robot inside a compiled scene (model + data)."""
 
-    def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec, prefix: str = ""):
+    def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec,
+                 prefix: str = ROBOT_PREFIX):
         self.cfg, self.model, self.data = rcfg, model, data
         name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(

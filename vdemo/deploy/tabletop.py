@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import mujoco
 
-from vdemo.deploy.arm import load_robot_spec
+from vdemo.deploy.arm import ROBOT_PREFIX, load_robot_spec
 from vdemo.deploy.objects import ObjectSpec, add_object
 
 TABLE, BOX = "table", "box"
@@ -49,7 +49,7 @@ def build_tabletop(rcfg, objects: list[tuple[str, ObjectSpec, tuple[float, float
         add_object(spec, name, obj, [x, y, obj.half_extents[2] + 1e-3], friction, colors[i % len(colors)])
     robot = load_robot_spec(rcfg)
     frame = w.add_frame(pos=[0, 0, 0])
-    spec.attach(robot, frame=frame, prefix="")
+    spec.attach(robot, frame=frame, prefix=ROBOT_PREFIX)
     return spec
 
 
