@@ -18,6 +18,7 @@ from vdemo.objectives.models import (
     make_critic,
     make_discriminator,
 )
+from vdemo.skills.repository import ARTIFACTS
 
 
 class Agent:
@@ -74,13 +75,13 @@ def load_skill_weights(agent: Agent, folder: Path) -> None:
     ``normalizer.pt``): the critic and discriminator stay new, so a fine-tune begins with a
     phase that trains the critic alone (``actor: false``)."""
     folder = Path(folder)
-    saved = storage.load_torch(folder / "policy.pt", f"init_from {folder}: policy")
+    saved = storage.load_torch(folder / ARTIFACTS["policy"], f"init_from {folder}: policy")
     hidden = [layer.out_features for layer in agent.policy_net.modules() if isinstance(layer, torch.nn.Linear)][:-1]
     if saved.get("obs_size") != agent.obs_size or list(saved.get("hidden", [])) != hidden:
         raise ConfigError(f"init_from={folder}: weights for {saved.get('obs_size')} observation numbers and hidden "
                          f"{saved.get('hidden')}; this run has {agent.obs_size} and algo.ppo.hidden={hidden}")
     agent.policy_net.load_state_dict(saved["policy"])
-    agent.norm.load_state_dict(storage.load_torch(folder / "normalizer.pt", f"init_from {folder}: normalizer"))
+    agent.norm.load_state_dict(storage.load_torch(folder / ARTIFACTS["normalizer"], f"init_from {folder}: normalizer"))
 
 
 def set_lr(optim: torch.optim.Optimizer, lr: float) -> None:

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from vdemo import storage
 from vdemo.config import ConfigError, repo_path
+from vdemo.skills.repository import ARTIFACTS
 
 REGISTRY = "runs/latest"  # VDEMO_REGISTRY overrides it (tests point it at a temporary folder)
 
@@ -33,7 +34,7 @@ def load(path: str | Path) -> dict:
     return saved
 
 
-SKILL_WEIGHTS = ("policy.pt", "normalizer.pt")  # a packaged skill's (vdemo.skills.package)
+SKILL_WEIGHTS = (ARTIFACTS["policy"], ARTIFACTS["normalizer"])  # a packaged skill's weights
 
 
 def register_latest(task: str, stage: str, checkpoint: Path) -> None:
