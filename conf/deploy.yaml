@@ -17,8 +17,8 @@ skills: skills
 # The runtime's own settings, per operator. What a skill was trained with (M_P, M_theta,
 # the decision period, lift height, n_place, zone sizes, upright limit, release patience) is
 # read from the skill's config.yaml, never repeated here. ASSIST marks a rule that overrides
-# a policy decision, tuned on the Panda: a debt of the transfer, not of the skill
-# (vdemo/deploy_config.py: ASSISTS says why each exists).
+# a policy decision: a debt of the transfer, not of the skill; all but the side band were
+# tuned on the Panda (vdemo/deploy_config.py: ASSISTS says why each exists).
 runtime:
   plans:
     replan: false

@@ -16,7 +16,7 @@ in each episode's start; no library does this for dm_control tasks (dm_control's
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import mujoco
 import numpy as np
@@ -44,15 +44,11 @@ class Embodiment:
 
 
 def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
-    """One draw from ``env.embodiment``'s ranges (uniform; the contact model by its share)."""
+    """One draw from ``env.embodiment``'s ranges (uniform, in field order; the contact model
+    by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
     e = cfg.env.embodiment
-    u = lambda r: float(random.uniform(r[0], r[1]))
-    return Embodiment(
-        pad_half_width=u(e.pad_half_width), pad_half_length=u(e.pad_half_length),
-        palm_half_x=u(e.palm_half_x), palm_half_y=u(e.palm_half_y), depth_margin=u(e.depth_margin),
-        pad_friction=u(e.pad_friction), finger_force=u(e.finger_force), hand_mass=u(e.hand_mass),
-        weld_timeconst=u(e.weld_timeconst), point_pads=bool(random.uniform() < e.point_pad_fraction),
-    )
+    drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment) if f.name != "point_pads"}
+    return Embodiment(**drawn, point_pads=bool(random.uniform() < e.point_pad_fraction))
 
 
 def apply_embodiment(physics, e: Embodiment) -> None:
