@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from vdemo import geometry as geo
 from vdemo.config import ConfigError
 from vdemo.deploy.arm import Robot, RobotConfigError, load_robot_spec
 from vdemo.deploy.objects import sample_object
@@ -73,11 +74,54 @@ def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
      "finger_pads: no geom nothing"),
     ({"gripper_actuator": "fingers"}, "gripper_actuator 'fingers'"),
     ({"arm_actuators": ["joint_1"] * 6 + ["elbow"]}, "arm_actuators.6 'elbow'"),
+    ({"joint_couplings": [{"joint": "right_spring_joint", "to": "right_driver_joint"}]},
+     "joint_couplings.0.joint 'right_spring_joint'"),
 ])
 def test_a_robot_config_naming_what_the_models_lack_fails_naming_the_key(edit, match):
     rcfg = OmegaConf.merge(compose_robot_config("gen3_2f85"), edit)
     with pytest.raises(RobotConfigError, match=match):
         scene(rcfg)
+
+
+def _pinch_depth(rcfg, depth: float) -> float:
+    """Without gravity, a cylinder lying across the open pads with its axis along their
+    width, its centre ``depth`` behind the open pads' midpoint (toward the palm); after
+    closing, how far behind that point it sits (the hand holds still)."""
+    cyl = sample_object("cylinder", np.random.default_rng(1))
+    robot, model, data = scene(rcfg, [("target", cyl, (0.8, 0.3))])
+    model.opt.gravity[:] = 0.0
+    a = robot.approach_axis()
+    c = geo.quat_to_mat(robot.site_pose()[1]) @ np.asarray(rcfg.closing_axis, float)
+    w = np.cross(a, c)  # the pads' width: the cylinder's axis
+    q = np.empty(4)
+    mujoco.mju_quatZ2Vec(q, w)
+    adr = model.jnt_qposadr[model.body_jntadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "target")]]
+    middle = robot.ee_point()
+    data.qpos[adr:adr + 7] = [*(middle - depth * a), *q]
+    mujoco.mj_forward(model, data)
+    robot.command_gripper(True)
+    mujoco.mj_step(model, data, 1500)
+    return float(-(data.xpos[model.body("target").id] - middle) @ a)
+
+
+@pytest.mark.slow
+def test_the_2f85_with_coupled_fingers_pinches_behind_the_pad_middle_where_menageries_pulls_it_in():
+    rcfg = compose_robot_config("panda_2f85")
+    assert len(rcfg.joint_couplings) == 2
+    assert abs(_pinch_depth(rcfg, 0.005) - 0.005) < 0.002  # held where the pads met it
+    menagerie = OmegaConf.merge(rcfg, {"joint_couplings": []})
+    assert _pinch_depth(menagerie, 0.005) > 0.018  # its underactuated fingers fold it in against the palm
+
+
+def test_one_ik_solve_moves_no_joint_faster_than_the_velocity_limit():
+    """The IK iterations share the decision (bug: three iterations of dt each let the
+    Gen3's joints jump 3x the limit at a wrist limit, and the swing dropped a held cube)."""
+    rcfg = compose_robot_config("gen3_2f85")
+    robot, model, data = scene(rcfg)
+    q0 = data.qpos[robot.ids.arm_qpos].copy()
+    far = robot.site_pose()[0] + np.array([0.0, 0.3, -0.2])
+    robot.solve_ik(far, robot.body_quat_from_train(np.array([0.0, 1.0, 0.0, 0.0])), 0.1)
+    assert np.abs(robot.q_target - q0).max() <= rcfg.max_joint_velocity * 0.1 + 1e-6
 
 
 @pytest.mark.parametrize("edit, match", [

@@ -130,3 +130,39 @@ def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monke
     assert ("grasp", r.max_translation, np.deg2rad(r.max_rotation_deg)) in built
     assert ("place", 0.5 * r.max_translation, np.deg2rad(0.5 * r.max_rotation_deg)) in built
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+
+
+def test_the_hover_over_a_cell_clears_the_tallest_object_under_the_hand():
+    """A move to a cell hovers as high as pickUp would start over its object (bug: the
+    2F-85's rigid fingers landed on a 0.2 m bottle's cap at the 0.2 m approach height)."""
+    rt = _runtime()
+    low = rt._hover_height(np.array([0.45, -0.15]))  # nothing there
+    assert low == rt.cfg.motion.approach_height
+    spec = rt.objects["target"]
+    top = rt.object_xyz("target")[2] + spec.half_extents[2]
+    rt.cfg.motion.approach_height = float(top)  # as if the object stood as tall as the approach height
+    assert rt._hover_height(rt.object_xyz("target")[:2]) == pytest.approx(top + rt.cfg.pick.approach_clearance)
+
+
+def test_a_carry_keeps_the_hand_orientation_where_reachable_and_else_faces_away_from_the_base(monkeypatch):
+    from vdemo import geometry as geo
+
+    rt = _runtime()
+    keep = rt._hand_quat()
+    pos = np.array([0.475, 0.35, 0.25])
+    monkeypatch.setattr(rt.robot, "reach_error", lambda p, q: 0.0)
+    assert np.allclose(rt._reachable_carry_quat(pos), keep)
+    monkeypatch.setattr(rt.robot, "reach_error", lambda p, q: 0.05)  # out of reach as it is
+    side = np.array([0.0, -0.9, -0.44]) / np.linalg.norm([0.0, -0.9, -0.44])  # a side grasp's hand, facing -y
+    monkeypatch.setattr(rt.robot, "approach_axis", lambda: side)
+    q = rt._reachable_carry_quat(pos)
+    turned = geo.quat_to_mat(geo.quat_mul(q, geo.quat_conj(keep))) @ side
+    assert np.degrees(np.arctan2(turned[1], turned[0])) == pytest.approx(np.degrees(np.arctan2(0.35, 0.475)), abs=0.1)
+    assert turned[2] == pytest.approx(side[2])  # the tilt, and so the held object, unchanged
+
+
+def test_the_reach_error_is_small_where_the_hand_is_and_large_out_of_reach():
+    rt = _runtime()
+    pos = rt.robot.site_pose()[0]
+    assert rt.robot.reach_error(pos, rt._hand_quat()) < 1e-3
+    assert rt.robot.reach_error(pos + np.array([1.5, 0.0, 0.0]), rt._hand_quat()) > 0.3

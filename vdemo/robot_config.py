@@ -56,6 +56,16 @@ class PadContactConfig:
 
 
 @dataclass
+class JointCouplingConfig:
+    """``joint`` follows ``to`` (``joint = ratio * to``, a MuJoCo joint equality): e.g. an
+    underactuated finger's passive joint held to its driver, so the pads stay parallel."""
+
+    joint: str = MISSING
+    to: str = MISSING
+    ratio: float = 1.0
+
+
+@dataclass
 class RobotConfig:
     name: str = MISSING
     arm: ModelRef = field(default_factory=ModelRef)
@@ -68,6 +78,7 @@ class RobotConfig:
     closing_axis: list[float] = MISSING  # ee_body axis the fingers slide along
     finger_pads: list[PadConfig] = MISSING  # left, right
     pad_contact: PadContactConfig = field(default_factory=PadContactConfig)
+    joint_couplings: list[JointCouplingConfig] = field(default_factory=list)  # gripper joints (names as in its model)
     gripper_actuator: str = MISSING
     gripper_open: float = MISSING
     gripper_closed: float = MISSING

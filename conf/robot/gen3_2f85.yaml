@@ -28,3 +28,13 @@ home_key: home                # the arm's key; attach appends the gripper's join
 max_joint_velocity: 1.5
 gravity_compensation: true    # as Kinova's controller does
 exclude_base_contacts: true  # the base_link and shoulder_link meshes overlap
+# Silicone pads touch an object along a line, not at a point: torsional friction as for a line
+# of the pads' length L = 37.5 mm at mu = 0.7 (mu L / 4); Menagerie's condim 3 lets a held
+# cylinder spin in the pads.
+pad_contact: {condim: 4, torsional_friction: 0.007}
+# The fingertips held parallel to the palm (a parallel pinch on the pads, as the skills grasp):
+# Menagerie's underactuated fingers fold in and pull an object whose centre is behind the pads'
+# midpoint into the palm (tests/test_robots.py), where the side-held cylinder tipped and slid.
+joint_couplings:
+  - {joint: right_spring_link_joint, to: right_driver_joint}
+  - {joint: left_spring_link_joint, to: left_driver_joint}

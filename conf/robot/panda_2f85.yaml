@@ -23,3 +23,13 @@ arm_actuators: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
 home_key: home
 max_joint_velocity: 1.5
 gravity_compensation: true
+# Silicone pads touch an object along a line, not at a point: torsional friction as for a line
+# of the pads' length L = 37.5 mm at mu = 0.7 (mu L / 4); Menagerie's condim 3 lets a held
+# cylinder spin in the pads.
+pad_contact: {condim: 4, torsional_friction: 0.007}
+# The fingertips held parallel to the palm (a parallel pinch on the pads, as the skills grasp):
+# Menagerie's underactuated fingers fold in and pull an object whose centre is behind the pads'
+# midpoint into the palm (tests/test_robots.py), where the side-held cylinder tipped and slid.
+joint_couplings:
+  - {joint: right_spring_link_joint, to: right_driver_joint}
+  - {joint: left_spring_link_joint, to: left_driver_joint}

@@ -9,4 +9,4 @@ corridor_width: 3           # side-approach corridor width in columns (hand widt
 object_spacing: 0.1         # docs/paper.md: objects 0.1 m apart, 0.15 m from the box
 box_spacing: 0.15
 home_xy: [0.55, 0.0]        # where the hand starts and returns
-disposal_xy: [0.35, -0.6]   # off the table: dropped obstacles fall to the floor
+disposal_xy: [0.25, -0.55]  # off the table (|y| > 0.45): dropped obstacles fall to the floor; within every arm's reach

@@ -90,7 +90,17 @@ def load_robot_spec(rcfg) -> mujoco.MjSpec:
     if rcfg.gripper_force_range is not None:
         act.forcerange, act.forcelimited = list(rcfg.gripper_force_range), True
     _pad_contacts(spec, rcfg, hand_name)
+    _couple_joints(spec, rcfg, hand_name)
     return spec
+
+
+def _couple_joints(spec: mujoco.MjSpec, rcfg, hand_name: str) -> None:
+    """``joint_couplings``: joint equalities, as stiff as the 2F-85's own (solref 5 ms)."""
+    for i, c in enumerate(rcfg.joint_couplings):
+        for key in ("joint", "to"):
+            _found(spec.joint(part(rcfg, c[key])), rcfg, f"joint_couplings.{i}.{key}", c[key], hand_name)
+        spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=part(rcfg, c.joint), name2=part(rcfg, c.to),
+                          data=[0.0, float(c.ratio)] + [0.0] * (mujoco.mjNEQDATA - 2), solref=[0.005, 1.0])
 
 
 def _servo_arm(spec: mujoco.MjSpec, rcfg, arm_name: str) -> None:
@@ -334,10 +344,11 @@ class Robot:
         self.ee_task.set_target(target)
         self.posture_task.set_target(self._q_home)
         err = np.inf
+        h = dt / iterations  # the iterations share the decision: the velocity limit holds over it
         for _ in range(iterations):
-            vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], dt, "daqp",
+            vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], h, "daqp",
                                 damping=1e-3, limits=[*self.limits, *extra_limits])
-            self.configuration.integrate_inplace(vel, dt)
+            self.configuration.integrate_inplace(vel, h)
             err = float(np.linalg.norm(self.ee_task.compute_error(self.configuration)[:3]))
             if err < 1e-4:
                 break
@@ -345,6 +356,22 @@ class Robot:
         self.q_target = self.configuration.q[self._ik_arm].copy()
         self.data.ctrl[self.ids.arm_actuators] = self.q_target
         return err
+
+    def reach_error(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> float:
+        """How near the EE site the IK gets to (pos, ee_body orientation) from the current
+        joints, solved on the robot alone, with the joint limits, without moving anything."""
+        q = self._q_home.copy()
+        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
+        configuration = mink.Configuration(self.ik_model, q)
+        task = mink.FrameTask(EE_SITE, "site", position_cost=1.0, orientation_cost=0.5, lm_damping=1e-3)
+        task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)),
+                                                               np.asarray(pos, float)))
+        self.posture_task.set_target(self._q_home)
+        for _ in range(iterations):
+            vel = mink.solve_ik(configuration, [task, self.posture_task], 0.1, "daqp", damping=1e-3,
+                                limits=[self.limits[0]])
+            configuration.integrate_inplace(vel, 0.1)
+        return float(np.linalg.norm(task.compute_error(configuration)[:3]))
 
     def step(self, substeps: int) -> None:
         """Advance the physics one decision. With ``velocity_feedforward`` the servo setpoints

@@ -155,7 +155,19 @@ class Runtime:
             return self._place_start(np.array([x, y])), None
         if loc in (BOX_APPROACH, DISPOSAL):
             return np.array([x, y, self.cfg.motion.carry_height]), None
-        return np.array([x, y, self.cfg.motion.approach_height]), self.down_quat()
+        return np.array([x, y, self._hover_height(np.array([x, y]))]), self.down_quat()
+
+    def _hover_height(self, xy: np.ndarray) -> float:
+        """The approach height, or higher where an object under the hand's footprint stands
+        taller: as high as pickUp starts (pick.approach_clearance above its top), so that the
+        fingers do not land on a tall object's top on the way (a 0.2 m bottle's cap)."""
+        z = self.cfg.motion.approach_height
+        reach = max(self.robot.hand_half_extents)
+        for name, spec in self.objects.items():
+            p = self.object_xyz(name)
+            if np.linalg.norm(p[:2] - xy) < reach + max(spec.half_extents[:2]):
+                z = max(z, p[2] + spec.half_extents[2] + self.cfg.pick.approach_clearance)
+        return z
 
     # ---- operators -------------------------------------------------------------------
     def run_operator(self, step: tuple) -> OperatorOutcome:
@@ -239,10 +251,24 @@ class Runtime:
             self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.motion.carry_lift)]), keep, speed=speed)
         pos, quat = self.location_pose(loc2)
         if quat is None:
-            quat = self._hand_quat()
+            quat = self._reachable_carry_quat(pos)
         ok = self.move_to_pose(pos, quat, speed=speed)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
+
+    def _reachable_carry_quat(self, pos: np.ndarray) -> np.ndarray:
+        """A carry keeps the hand's orientation; where the arm cannot reach ``pos`` so (a
+        side-held object carried to a box beside the base: the Gen3's wrist at its limit), the
+        hand turns about the vertical until its approach axis points away from the base, the
+        way every arm reaches furthest. The held object stays upright either way."""
+        keep = self._hand_quat()
+        if self.robot.reach_error(pos, keep) < self.cfg.motion.reach_tolerance:
+            return keep
+        axis = self.robot.approach_axis()
+        yaw = np.arctan2(pos[1], pos[0]) - np.arctan2(axis[1], axis[0])
+        if np.hypot(axis[0], axis[1]) < 1e-6:  # pointing down: no heading to turn
+            return keep
+        return geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), keep)
 
     def _frame(self, target_xy) -> SkillFrame:
         ee = self.robot.ee_point()
