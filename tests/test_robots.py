@@ -117,7 +117,7 @@ def test_one_ik_solve_moves_no_joint_faster_than_the_velocity_limit():
     """The IK iterations share the decision (bug: three iterations of dt each let the
     Gen3's joints jump 3x the limit at a wrist limit, and the swing dropped a held cube)."""
     rcfg = compose_robot_config("gen3_2f85")
-    robot, model, data = scene(rcfg)
+    robot, _, data = scene(rcfg)
     q0 = data.qpos[robot.ids.arm_qpos].copy()
     far = robot.site_pose()[0] + np.array([0.0, 0.3, -0.2])
     robot.solve_ik(far, robot.body_quat_from_train(np.array([0.0, 1.0, 0.0, 0.0])), 0.1)

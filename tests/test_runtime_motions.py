@@ -141,7 +141,8 @@ def test_the_hover_over_a_cell_clears_the_tallest_object_under_the_hand():
     spec = rt.objects["target"]
     top = rt.object_xyz("target")[2] + spec.half_extents[2]
     rt.cfg.motion.approach_height = float(top)  # as if the object stood as tall as the approach height
-    assert rt._hover_height(rt.object_xyz("target")[:2]) == pytest.approx(top + rt.cfg.pick.approach_clearance)
+    clear = top + rt.robot.tip_reach + rt.cfg.motion.reach_tolerance
+    assert rt._hover_height(rt.object_xyz("target")[:2]) == pytest.approx(clear)
 
 
 def test_a_carry_keeps_the_hand_orientation_where_reachable_and_else_faces_away_from_the_base(monkeypatch):
@@ -166,3 +167,22 @@ def test_the_reach_error_is_small_where_the_hand_is_and_large_out_of_reach():
     pos = rt.robot.site_pose()[0]
     assert rt.robot.reach_error(pos, rt._hand_quat()) < 1e-3
     assert rt.robot.reach_error(pos + np.array([1.5, 0.0, 0.0]), rt._hand_quat()) > 0.3
+
+
+def test_a_move_turns_the_hand_before_it_goes_down():
+    """From a tilted hand (the Gen3's home is level), the turn to pointing down ends before
+    the descent starts (bug: turning on the way down swung the fingers into a glass)."""
+    from vdemo import geometry as geo
+
+    rt = _runtime()
+    tilted = geo.quat_mul(geo.axis_angle_quat([1, 0, 0], np.radians(60)), rt.down_quat())
+    start = np.array([0.55, -0.1, 0.35])
+    assert rt.move_to_pose(start, tilted)
+    seen = []
+    rt.on_step = lambda r: seen.append((r.robot.site_pose()[0][2], np.degrees(
+        2 * np.arccos(min(1.0, abs(float(np.dot(r._hand_quat(), r.down_quat()))))))))
+    ok, _ = rt.move_to("far")
+    assert ok
+    turning = [z for z, angle in seen if angle > 2 * rt.cfg.motion.turn_tolerance_deg]
+    assert turning and min(turning) > start[2] - 0.01
+    assert seen[-1][0] == pytest.approx(rt.cfg.motion.approach_height, abs=0.01)

@@ -216,7 +216,7 @@ class Robot:
         z = -approach / np.linalg.norm(approach)
         x = closing / np.linalg.norm(closing)
         self._R_body_train = np.stack([x, np.cross(z, x), z], axis=1)
-        self.hand_half_extents = self._hand_half_extents()
+        self.hand_half_extents, self.tip_reach = self._hand_extents()
 
     def _id(self, kind, name, field, table=None):
         i = mujoco.mj_name2id(self.model, kind, name)
@@ -235,9 +235,10 @@ class Robot:
             raise RobotConfigError(f"robot {self.cfg.name}: finger_pads: no geom {which}* in {pad_cfg.body}")
         return geoms
 
-    def _hand_half_extents(self) -> tuple[float, float]:
-        """Half size of the open hand seen along its approach axis: (along the closing axis,
-        across it), over the collision geoms of ee_body and its children at the home key."""
+    def _hand_extents(self) -> tuple[tuple[float, float], float]:
+        """Half size of the open hand seen along its approach axis (along the closing axis,
+        across it), and how far its fingertips reach beyond the EE site along that axis; over
+        the collision geoms of ee_body and its children at the home key."""
         m = self.ik_model
         d = mujoco.MjData(m)
         mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, self.cfg.home_key))
@@ -261,8 +262,10 @@ class Robot:
             pts.append((d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T - d.xpos[hand]) @ R)
         if not pts:
             raise RobotConfigError(f"robot {self.cfg.name}: ee_body {self.cfg.ee_body!r} has no collision geoms")
-        ext = np.abs(np.concatenate(pts)).max(axis=0)
-        return float(ext[0]), float(ext[1])
+        pts = np.concatenate(pts)
+        ext = np.abs(pts).max(axis=0)
+        site = (d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, EE_SITE)] - d.xpos[hand]) @ R
+        return (float(ext[0]), float(ext[1])), float(site[2] - pts[:, 2].min())
 
     # ---- state -----------------------------------------------------------------------
     def reset_home(self) -> None:

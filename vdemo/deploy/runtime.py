@@ -159,14 +159,15 @@ class Runtime:
 
     def _hover_height(self, xy: np.ndarray) -> float:
         """The approach height, or higher where an object under the hand's footprint stands
-        taller: as high as pickUp starts (pick.approach_clearance above its top), so that the
-        fingers do not land on a tall object's top on the way (a 0.2 m bottle's cap)."""
+        taller than the fingertips would clear (by reach_tolerance): the 2F-85's rigid fingers
+        landed on a 0.2 m bottle's cap at the 0.2 m approach height. No higher: pickUp lifts
+        the hand further itself, and the Gen3 cannot point down 0.28 m over the far corner."""
         z = self.cfg.motion.approach_height
         reach = max(self.robot.hand_half_extents)
         for name, spec in self.objects.items():
             p = self.object_xyz(name)
             if np.linalg.norm(p[:2] - xy) < reach + max(spec.half_extents[:2]):
-                z = max(z, p[2] + spec.half_extents[2] + self.cfg.pick.approach_clearance)
+                z = max(z, p[2] + spec.half_extents[2] + self.robot.tip_reach + self.cfg.motion.reach_tolerance)
         return z
 
     # ---- operators -------------------------------------------------------------------
@@ -252,6 +253,11 @@ class Runtime:
         pos, quat = self.location_pose(loc2)
         if quat is None:
             quat = self._reachable_carry_quat(pos)
+        here = self.robot.site_pose()[0]
+        if here[2] > pos[2] and not _same_rotation(quat, self._hand_quat(), self.cfg.motion.turn_tolerance_deg):
+            # turn at the height the hand has, then go down: turning on the way down swung
+            # the Gen3's fingers (from its home, hand level) into a wine glass below
+            self.move_to_pose(np.array([pos[0], pos[1], here[2]]), quat, speed=speed)
         ok = self.move_to_pose(pos, quat, speed=speed)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
