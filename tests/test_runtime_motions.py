@@ -141,8 +141,10 @@ def test_the_hover_over_a_cell_clears_the_tallest_object_under_the_hand():
     spec = rt.objects["target"]
     top = rt.object_xyz("target")[2] + spec.half_extents[2]
     rt.cfg.motion.approach_height = float(top)  # as if the object stood as tall as the approach height
-    clear = top + rt.robot.tip_reach + rt.cfg.motion.reach_tolerance
-    assert rt._hover_height(rt.object_xyz("target")[:2]) == pytest.approx(clear)
+    xy = rt.object_xyz("target")[:2]
+    assert rt._hover_height(xy) == pytest.approx(top + rt.cfg.pick.approach_clearance)  # where pickUp starts
+    rt.robot.reach_error = lambda p, q: 1.0  # out of the arm's reach so high: the fingertips just clear it
+    assert rt._hover_height(xy) == pytest.approx(top + rt.robot.tip_reach + rt.cfg.motion.reach_tolerance)
 
 
 def test_a_carry_keeps_the_hand_orientation_where_reachable_and_else_faces_away_from_the_base(monkeypatch):

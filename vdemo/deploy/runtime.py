@@ -158,17 +158,25 @@ class Runtime:
         return np.array([x, y, self._hover_height(np.array([x, y]))]), self.down_quat()
 
     def _hover_height(self, xy: np.ndarray) -> float:
-        """The approach height, or higher where an object under the hand's footprint stands
-        taller than the fingertips would clear (by reach_tolerance): the 2F-85's rigid fingers
-        landed on a 0.2 m bottle's cap at the 0.2 m approach height. No higher: pickUp lifts
-        the hand further itself, and the Gen3 cannot point down 0.28 m over the far corner."""
-        z = self.cfg.motion.approach_height
+        """The approach height, or where an object under the hand's footprint stands taller,
+        as high as pickUp starts over it (pick.approach_clearance above its top): the 2F-85's
+        rigid fingers landed on a 0.2 m bottle's cap at the 0.2 m approach height, and a
+        pickUp that first lifts the hand starts its skill with the arm still moving. Where the
+        arm cannot point down that high (the Gen3 over the far corner), just high enough for
+        the fingertips to clear the top (by reach_tolerance)."""
+        top = -np.inf
         reach = max(self.robot.hand_half_extents)
         for name, spec in self.objects.items():
             p = self.object_xyz(name)
             if np.linalg.norm(p[:2] - xy) < reach + max(spec.half_extents[:2]):
-                z = max(z, p[2] + spec.half_extents[2] + self.robot.tip_reach + self.cfg.motion.reach_tolerance)
-        return z
+                top = max(top, p[2] + spec.half_extents[2])
+        z = self.cfg.motion.approach_height
+        if top + self.robot.tip_reach + self.cfg.motion.reach_tolerance <= z:
+            return z
+        start = top + self.cfg.pick.approach_clearance
+        if self.robot.reach_error(np.array([*xy, start]), self.down_quat()) < self.cfg.motion.reach_tolerance:
+            return start
+        return top + self.robot.tip_reach + self.cfg.motion.reach_tolerance
 
     # ---- operators -------------------------------------------------------------------
     def run_operator(self, step: tuple) -> OperatorOutcome:
