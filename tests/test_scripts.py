@@ -23,6 +23,21 @@ def test_train_runs_end_to_end_with_tiny_overrides(tmp_path):
     assert (tmp_path / "training_curves.png").is_file()
 
 
+def test_bench_train_prints_the_ratio_to_the_physics_limit_and_registers_nothing():
+    from vdemo.training.checkpoint import registry_root
+
+    before = sorted(registry_root().rglob("*")) if registry_root().exists() else []
+    out = run("scripts/bench_train.py", "updates=3", "preset=tiny")
+    assert out.returncode == 0, out.stderr
+    last = out.stdout.strip().splitlines()[-1]
+    assert last.startswith("ratio to physics limit: ") and last.endswith("%")
+    assert "training: 512 frames in" in out.stdout and "over 2 updates" in out.stdout  # 256 a batch, 2 phases
+    after = sorted(registry_root().rglob("*")) if registry_root().exists() else []
+    assert after == before
+    bad = run("scripts/bench_train.py", "updates=1")
+    assert bad.returncode != 0 and bad.stderr.startswith("error: updates=1")
+
+
 def test_train_rejects_a_misspelt_key(tmp_path):
     out = run("scripts/train.py", "task.max_stepz=5", f"hydra.run.dir={tmp_path}")
     assert out.returncode != 0 and "max_stepz" in out.stderr

@@ -1,0 +1,78 @@
+"""Training speed against the physics limit, measured in the same run.
+
+    python scripts/bench_train.py [updates=8] [task=grasp stage=fixed_height ...overrides]
+
+Trains the first phase of a stage (collection + PPO + GAIL + BC, as scripts/train.py does)
+into a temporary folder for ``updates`` updates, stops before the run is registered, and
+prints the end-to-end training frames/s, the collection and update rates, the raw MuJoCo
+rate of the same scene on one core, and as its last line the ratio of training frames/s x
+physics steps per decision to raw steps/s x cores. The first update (start-up) is left out.
+"""
+
+import itertools
+import logging
+import os
+import sys
+import tempfile
+import time
+
+import torch
+
+from vdemo.cli import run_cli
+from vdemo.config import ConfigError, load_config, validate
+from vdemo.training.trainer import train
+
+
+def raw_physics_rate(cfg, steps: int) -> float:
+    """MuJoCo steps/s of the training scene on one core (a C loop, no Python per step)."""
+    import mujoco
+
+    from vdemo.envs.make import build_physics
+
+    physics = build_physics(cfg)
+    m, d = physics.model.ptr, physics.data.ptr
+    mujoco.mj_step(m, d, nstep=100)
+    t = time.perf_counter()
+    mujoco.mj_step(m, d, nstep=steps)
+    return steps / (time.perf_counter() - t)
+
+
+def _mean(rows, key: str) -> float:
+    return sum(r[key] for r in rows) / len(rows)
+
+
+def main(argv: list[str]) -> None:
+    ours = [a for a in argv if a.startswith("updates=")]
+    updates = int(ours[-1].split("=", 1)[1]) if ours else 8
+    if updates < 2:
+        raise ConfigError(f"updates={updates}: give at least 2 (the first is start-up and not timed)")
+    overrides = [a for a in argv if a not in ours]
+    if not any(a.startswith("task=") for a in overrides):
+        overrides = ["task=grasp", "stage=fixed_height", *overrides]
+    cfg = load_config([*overrides, "logger.progress=false"])
+    validate(cfg)
+    logging.getLogger("torchrl").setLevel(logging.WARNING)
+    cores = len(os.sched_getaffinity(0))
+    per_decision = round(cfg.env.physics.control_timestep / cfg.env.physics.timestep)
+    raw = raw_physics_rate(cfg, 300_000)
+    with tempfile.TemporaryDirectory() as run:
+        result = train(cfg, run, stop_after=updates)
+    all_rows = result["rows"]
+    # a row's frames count within its phase: an update's batch is the step from the row before
+    steps = [r["frames"] - (p["frames"] if p["phase_index"] == r["phase_index"] else 0)
+             for p, r in itertools.pairwise(all_rows)]
+    rows = all_rows[1:]
+    frames = sum(steps)
+    seconds = rows[-1]["wall_time"] - all_rows[0]["wall_time"]
+    fps = frames / seconds
+    print(f"config: task={cfg.task.name} stage={cfg.stage.name} preset={cfg.preset.name}, "
+          f"{cfg.collector.num_envs} envs, {cfg.collector.frames_per_batch} frames per batch, torch threads "
+          f"{torch.get_num_threads()}")
+    print(f"training: {frames} frames in {seconds:.1f} s over {len(rows)} updates = {fps:,.0f} frames/s "
+          f"(collection {_mean(rows, 'collect_fps'):,.0f} frames/s, update {_mean(rows, 'update_fps'):,.0f} frames/s)")
+    print(f"raw MuJoCo physics: {raw:,.0f} steps/s on one core; {per_decision} steps per decision; {cores} cores")
+    print(f"ratio to physics limit: {fps * per_decision / (raw * cores):.1%}")
+
+
+if __name__ == "__main__":
+    run_cli(main, sys.argv[1:])
