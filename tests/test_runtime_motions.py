@@ -188,3 +188,16 @@ def test_a_move_turns_the_hand_before_it_goes_down():
     turning = [z for z, angle in seen if angle > 2 * rt.cfg.motion.turn_tolerance_deg]
     assert turning and min(turning) > start[2] - 0.01
     assert seen[-1][0] == pytest.approx(rt.cfg.motion.approach_height, abs=0.01)
+
+
+def test_a_side_pickup_starts_toward_the_base_with_its_closing_axis_across_the_line():
+    from vdemo import geometry as geo
+
+    rt = _runtime()
+    centre = rt.object_xyz("target")[:2]
+    radial = centre / np.linalg.norm(centre)
+    xy, q = rt._side_start("target", 0.08)
+    assert np.allclose(xy, centre - 0.08 * radial)
+    R = geo.quat_to_mat(geo.quat_mul(q, geo.quat_conj(rt._hand_quat()))) @ geo.quat_to_mat(rt.robot.train_frame_quat())
+    assert abs(R[:2, 0] @ radial) < 1e-6  # the closing axis across the line to the base
+    assert np.degrees(np.arccos(np.clip(R[:, 0] @ geo.quat_to_mat(rt.robot.train_frame_quat())[:, 0], -1, 1))) <= 90.0

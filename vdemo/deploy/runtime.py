@@ -316,8 +316,11 @@ class Runtime:
         pos, _ = self.robot.site_pose()
         clear = z0 + spec.half_extents[2] + self.cfg.pick.approach_clearance
         quat = self._top_grasp_quat(obj) if mode == "top" else self._hand_quat()
-        if pos[2] < clear or not _same_rotation(quat, self._hand_quat()):
-            self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], clear)]), quat)
+        start = np.array([pos[0], pos[1], max(pos[2], clear)])
+        if mode != "top" and self.cfg.pick.side_from_front > 0 and not self._side_grasps_reachable(obj, trained):
+            start[:2], quat = self._side_start(obj, self.cfg.pick.side_from_front)
+        if pos[2] < clear or not _same_rotation(quat, self._hand_quat()) or np.linalg.norm(start - pos) > 1e-3:
+            self.move_to_pose(start, quat)
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=trained.env.action.max_translation,
@@ -347,6 +350,32 @@ class Runtime:
         if ok:
             self.held = obj
         return ok, reason
+
+    def _side_grasps_reachable(self, obj: str, trained) -> bool:
+        """Whether the arm reaches the object's centre with the hand tilted into the skill's
+        side grasp band (90 - task.side_max_tilt_deg from down) toward either side across its
+        closing axis, the two ways the skill approaches from where the hand is."""
+        tilt = np.radians(90.0 - float(trained.task.side_max_tilt_deg))
+        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+        centre, q = self.object_xyz(obj), self._hand_quat()
+        return all(self.robot.reach_error(centre, geo.quat_mul(geo.axis_angle_quat(closing, sign * tilt), q))
+                   < self.cfg.motion.reach_tolerance for sign in (1.0, -1.0))
+
+    def _side_start(self, obj: str, distance: float):
+        """Where a side pickUp starts (``pick.side_from_front``): ``distance`` from the object
+        toward the robot base, the hand turned about the vertical so that its closing axis
+        lies across that line. The skill approaches from the side its hand starts on, along
+        the axis across its closing axis (as the scripted operator it learned from), so the
+        grasp comes through the front corridor the planner kept free, reaching away from the
+        base; over the object the side was chance (traced on the Gen3: from the left, the
+        wrist at its limit)."""
+        centre = self.object_xyz(obj)[:2]
+        radial = centre / max(np.linalg.norm(centre), 1e-9)
+        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:2, 0]
+        across = np.array([-radial[1], radial[0]])
+        yaw = np.arctan2(closing[0] * across[1] - closing[1] * across[0], closing @ across)
+        yaw = (yaw + np.pi / 2) % np.pi - np.pi / 2  # either way along the line: the smaller turn
+        return centre - distance * radial, geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), self._hand_quat())
 
     def _side_band_deg(self, trained) -> float:
         """``pick.side_descend_in_band``: the tilt from down where the skill's side grasps begin
