@@ -201,6 +201,9 @@ def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
         robot.velocity_feedforward = ff
         down = robot.body_quat_from_train(np.array([1.0, 0.0, 0.0, 0.0]))
         target = robot.site_pose()[0]
+        for _ in range(40):  # turn to pointing down first (the panda_2f85's home is not), within the joints' speed limit
+            robot.solve_ik(target, down, 0.05)
+            robot.step(25)
         joints, cartesian = [], []
         for i in range(40):
             target = target + np.array([0.0, 0.005, -0.002])
