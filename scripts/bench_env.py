@@ -12,7 +12,6 @@ ratio decisions/s x physics steps per decision / (raw x cores). Training today s
 import sys
 import time
 
-import mujoco
 import torch
 from omegaconf import OmegaConf
 from tensordict.nn import TensorDictModule
@@ -20,7 +19,7 @@ from torch import nn
 from torchrl.collectors import MultiSyncCollector
 
 from vdemo.config import load_config
-from vdemo.envs.make import build_physics, make_batched_env, make_env
+from vdemo.envs.make import make_batched_env, make_env, raw_physics_rate
 from vdemo.envs.observations import GRIP, MOVE
 
 
@@ -35,15 +34,6 @@ class FixedAction(nn.Module):
 
 def fixed_policy():
     return TensorDictModule(FixedAction(), in_keys=["observation"], out_keys=[MOVE, GRIP])
-
-
-def raw_physics_rate(cfg, steps: int) -> float:
-    physics = build_physics(cfg)
-    m, d = physics.model.ptr, physics.data.ptr
-    mujoco.mj_step(m, d, nstep=100)
-    t = time.perf_counter()
-    mujoco.mj_step(m, d, nstep=steps)
-    return steps / (time.perf_counter() - t)
 
 
 def rollout_rate(env, steps: int) -> float:

@@ -14,27 +14,13 @@ import logging
 import os
 import sys
 import tempfile
-import time
 
 import torch
 
 from vdemo.cli import run_cli
 from vdemo.config import ConfigError, load_config, validate
+from vdemo.envs.make import raw_physics_rate
 from vdemo.training.trainer import train
-
-
-def raw_physics_rate(cfg, steps: int) -> float:
-    """MuJoCo steps/s of the training scene on one core (a C loop, no Python per step)."""
-    import mujoco
-
-    from vdemo.envs.make import build_physics
-
-    physics = build_physics(cfg)
-    m, d = physics.model.ptr, physics.data.ptr
-    mujoco.mj_step(m, d, nstep=100)
-    t = time.perf_counter()
-    mujoco.mj_step(m, d, nstep=steps)
-    return steps / (time.perf_counter() - t)
 
 
 def _mean(rows, key: str) -> float:

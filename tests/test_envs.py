@@ -225,3 +225,10 @@ def test_gripper_spawns_clear_above_tall_objects(make_cfg):
 def test_spawn_clearance_that_leaves_no_room_is_an_error(make_cfg):
     with pytest.raises(ConfigError, match="spawn_clearance"):
         make_cfg("stage.object_height=[0.2,0.3]", "env.world.spawn_clearance=0.1")
+
+
+def test_the_raw_physics_rate_steps_the_training_scene(make_cfg):
+    from vdemo.envs.make import raw_physics_rate
+
+    rate = raw_physics_rate(make_cfg(), 2000)
+    assert np.isfinite(rate) and rate > 1000  # steps/s; the benchmarks' physics limit

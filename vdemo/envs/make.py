@@ -9,6 +9,9 @@ TorchRL's.
 
 from __future__ import annotations
 
+import time
+
+import mujoco
 import numpy as np
 from dm_control.mujoco import wrapper
 from dm_control.rl import control
@@ -45,6 +48,17 @@ def build_physics(cfg) -> TrainingPhysics:
         finger_timeconst=p.finger_timeconst, impratio=p.impratio,
     )
     return TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))
+
+
+def raw_physics_rate(cfg, steps: int) -> float:
+    """MuJoCo steps/s of the training scene on one core (a C loop, no Python per step): the
+    physics limit that the benchmark scripts measure their rates against."""
+    physics = build_physics(cfg)
+    m, d = physics.model.ptr, physics.data.ptr
+    mujoco.mj_step(m, d, nstep=100)
+    t = time.perf_counter()
+    mujoco.mj_step(m, d, nstep=steps)
+    return steps / (time.perf_counter() - t)
 
 
 def make_dm_env(cfg, *, grasp_states=None, seed: int | None = None) -> control.Environment:
