@@ -216,7 +216,7 @@ def validate_runtime(cfg: DictConfig) -> None:
                                                  "reach_tolerance", "approach_height", "carry_height")))
     _positive(cfg, f"{r}.place.drop_distance")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
-              f"{r}.pick.approach_clearance", f"{r}.pick.top_close_centring",
+              f"{r}.pick.approach_clearance", f"{r}.pick.top_close_centring", f"{r}.pick.side_from_front",
               f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
     _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")
     _check(cfg, f"{r}.place.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")

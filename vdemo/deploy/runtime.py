@@ -279,9 +279,9 @@ class Runtime:
         if self.robot.reach_error(pos, keep) < self.cfg.motion.reach_tolerance:
             return keep
         axis = self.robot.approach_axis()
-        yaw = np.arctan2(pos[1], pos[0]) - np.arctan2(axis[1], axis[0])
         if np.hypot(axis[0], axis[1]) < 1e-6:  # pointing down: no heading to turn
             return keep
+        yaw = np.arctan2(pos[1], pos[0]) - np.arctan2(axis[1], axis[0])
         return geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), keep)
 
     def _frame(self, target_xy) -> SkillFrame:
