@@ -342,19 +342,8 @@ class Robot:
         orientation is also the site's."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if self.q_target is None else self.q_target
-        self.configuration.update(q)
-        target = mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)), np.asarray(pos, float))
-        self.ee_task.set_target(target)
-        self.posture_task.set_target(self._q_home)
-        err = np.inf
-        h = dt / iterations  # the iterations share the decision: the velocity limit holds over it
-        for _ in range(iterations):
-            vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], h, "daqp",
-                                damping=1e-3, limits=[*self.limits, *extra_limits])
-            self.configuration.integrate_inplace(vel, h)
-            err = float(np.linalg.norm(self.ee_task.compute_error(self.configuration)[:3]))
-            if err < 1e-4:
-                break
+        # the iterations share the decision: the velocity limit holds over it
+        err = self._iterate(q, pos, body_quat, dt / iterations, iterations, [*self.limits, *extra_limits])
         self._q_from = q[self._ik_arm].copy()
         self.q_target = self.configuration.q[self._ik_arm].copy()
         self.data.ctrl[self.ids.arm_actuators] = self.q_target
@@ -365,16 +354,25 @@ class Robot:
         joints, solved on the robot alone, with the joint limits, without moving anything."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
-        configuration = mink.Configuration(self.ik_model, q)
-        task = mink.FrameTask(EE_SITE, "site", position_cost=1.0, orientation_cost=0.5, lm_damping=1e-3)
-        task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)),
-                                                               np.asarray(pos, float)))
+        return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+
+    def _iterate(self, q: np.ndarray, pos, body_quat, h: float, iterations: int, limits) -> float:
+        """Differential IK from ``q`` toward the pose, ``iterations`` steps of ``h`` seconds
+        (until within 0.1 mm); leaves the result in ``self.configuration``, returns the
+        remaining position error."""
+        self.configuration.update(q)
+        self.ee_task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)),
+                                                                       np.asarray(pos, float)))
         self.posture_task.set_target(self._q_home)
+        err = np.inf
         for _ in range(iterations):
-            vel = mink.solve_ik(configuration, [task, self.posture_task], 0.1, "daqp", damping=1e-3,
-                                limits=[self.limits[0]])
-            configuration.integrate_inplace(vel, 0.1)
-        return float(np.linalg.norm(task.compute_error(configuration)[:3]))
+            vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], h, "daqp",
+                                damping=1e-3, limits=limits)
+            self.configuration.integrate_inplace(vel, h)
+            err = float(np.linalg.norm(self.ee_task.compute_error(self.configuration)[:3]))
+            if err < 1e-4:
+                break
+        return err
 
     def step(self, substeps: int) -> None:
         """Advance the physics one decision. With ``velocity_feedforward`` the servo setpoints
