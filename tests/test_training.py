@@ -58,12 +58,10 @@ def test_missing_init_checkpoint_is_an_error(tmp_path):
 
 
 def test_lesson_switches_on_success(tmp_path):
-    from vdemo.config import LessonConfig
-    from vdemo.training.trainer import make_train_env, set_lesson
+    from vdemo.training.collection import make_train_env
 
     cfg = load_config(["task=grasp", *TINY])
-    env = make_train_env(cfg, 2)
-    set_lesson(env, LessonConfig(object_height=[0.05, 0.06]))
+    env = make_train_env(cfg, 2, object_height=[0.05, 0.06])
     env.reset()
     heights = [e.physics.object_size()[1] for e in env.base_env.dm_envs]
     assert all(0.05 <= h <= 0.06 for h in heights)

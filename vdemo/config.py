@@ -16,6 +16,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place")
 GRASP_TYPES = ("top", "side")
+UPDATE_DTYPES = ("float32", "bfloat16")
 
 
 def repo_path(path: str | Path) -> Path:
@@ -218,11 +219,15 @@ class AlgoConfig:
     gail: GAILConfig = field(default_factory=GAILConfig)
     bc: BCConfig = field(default_factory=BCConfig)
     demos: str | None = None  # default: data/demos/<task>_scripted
+    # PPO's and BC's forward and backward passes under CPU autocast (float32 master weights,
+    # losses and distributions): bfloat16 runs them on the CPU's matrix units where it has them
+    update_dtype: str = "float32"
 
 
 @dataclass
 class CollectorConfig:
-    num_envs: int = 16  # environments stepped together in the training process
+    num_envs: int = 16  # environments stepped together, over all workers
+    workers: int = 1  # processes that step them (vdemo/training/collection.py); 1: the training process
     frames_per_batch: int = 64_000  # paper's buffer size: frames per PPO update
     max_grad_norm: float = 0.0  # 0: no clipping (ML-Agents does not clip)
 
@@ -466,6 +471,12 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "logger.checkpoint_every", 1, None)
     _range(cfg, "logger.snapshot_every", 0, None)
     _range(cfg, "collector.max_grad_norm", 0.0, None)
+    _range(cfg, "collector.workers", 1, None)
+    if cfg.collector.num_envs % cfg.collector.workers:
+        raise ConfigError(f"collector.num_envs={cfg.collector.num_envs} does not split evenly over "
+                          f"collector.workers={cfg.collector.workers}")
+    if cfg.algo.update_dtype not in UPDATE_DTYPES:
+        raise ConfigError(f"algo.update_dtype={cfg.algo.update_dtype!r}: choose one of {UPDATE_DTYPES}")
     if cfg.collector.frames_per_batch < cfg.collector.num_envs:
         raise ConfigError(f"collector.frames_per_batch={cfg.collector.frames_per_batch} is below "
                           f"collector.num_envs={cfg.collector.num_envs}: every env needs a frame per batch")

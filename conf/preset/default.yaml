@@ -8,8 +8,10 @@ preset:
   name: default
   phase_frames: 1000000
 collector:
-  num_envs: 16
+  num_envs: 32
+  workers: 2
   frames_per_batch: 16000
 algo:
+  update_dtype: bfloat16
   ppo: {init_log_std: -1.0}
   bc: {strength: 1.0}

@@ -78,7 +78,7 @@ class PolicyNet(nn.Module):
         self.log_std = nn.Parameter(torch.full((7,), float(init_log_std)))
 
     def forward(self, obs):
-        out = self.body(self.norm(obs))
+        out = self.body(self.norm(obs)).float()  # float32 out of an autocast update
         loc = out[..., :7]
         scale = self.log_std.clamp(-5.0, 1.0).exp().expand_as(loc)
         return loc, scale, out[..., 7:]
@@ -128,7 +128,7 @@ class NormedMLP(nn.Module):
 
     def forward(self, obs, *extra):
         x = self.norm(obs)
-        out = self.body(x)
+        out = self.body(x).float()
         if extra:  # GAIL on observations only: the action enters with weight 0 (see losses.py)
             out = out + 0.0 * extra[0].sum(-1, keepdim=True)
         return torch.sigmoid(out) if self.sigmoid else out

@@ -31,10 +31,10 @@ class Agent:
         self.policy_net = self.actor.module[0].module
         # policy and value share one optimiser, as in ML-Agents; BC and GAIL have their own
         self.optim = torch.optim.Adam(
-            [*self.policy_params(), *self.value_params()], lr=1e-4
+            [*self.policy_params(), *self.value_params()], lr=1e-4, fused=True
         )
-        self.bc_optim = torch.optim.Adam(self.policy_params(), lr=1e-4)
-        self.disc_optim = torch.optim.Adam(self.disc_params(), lr=algo.gail.lr)
+        self.bc_optim = torch.optim.Adam(self.policy_params(), lr=1e-4, fused=True)
+        self.disc_optim = torch.optim.Adam(self.disc_params(), lr=algo.gail.lr, fused=True)
 
     def policy_params(self):
         return [p for n, p in self.policy_net.named_parameters() if not n.startswith("norm.")]

@@ -18,31 +18,21 @@ import pandas as pd
 import torch
 from omegaconf import OmegaConf
 from tensordict import TensorDict
-from torchrl.collectors import Collector
-from torchrl.envs import RewardSum, TransformedEnv
 from tqdm import tqdm
 
 from vdemo import storage
 from vdemo.collectors.demos import DemoDataset, demo_buffer
 from vdemo.config import repo_path, stage_plan
 from vdemo.envs.make import make_dm_env
-from vdemo.envs.vec_env import VdemoVecEnv
-from vdemo.objectives.action_scaling import NormalizedMove, env_to_policy, move_affine
+from vdemo.objectives.action_scaling import env_to_policy, move_affine
 from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
 from vdemo.objectives.models import MOVE
 from vdemo.training import checkpoint as ckpt
 from vdemo.training import run_folder
 from vdemo.training.agent import Agent, load_skill_weights, set_lr
+from vdemo.training.collection import collector_seed, make_collector, sync_weights
 from vdemo.training.place_starts import grasp_states_for_place
 from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
-
-
-def make_train_env(cfg, num_envs: int, grasp_states=None):
-    envs = [make_dm_env(cfg, grasp_states=grasp_states) for _ in range(num_envs)]
-    env = TransformedEnv(VdemoVecEnv(envs, envs[0].task.layout.size))
-    env.append_transform(NormalizedMove(cfg.env.action.max_translation, cfg.env.action.max_rotation_deg))
-    env.append_transform(RewardSum(in_keys=["reward"], out_keys=["episode_reward"]))
-    return env
 
 
 def load_demos(cfg, layout):
@@ -56,11 +46,6 @@ def load_demos(cfg, layout):
 
     buffer = demo_buffer(data, cfg.algo.bc.minibatch, transform=to_policy_space)
     return buffer, len(buffer)
-
-
-def set_lesson(env, lesson) -> None:
-    for dm_env in env.base_env.dm_envs:
-        dm_env.task.cfg.stage.object_height = list(lesson.object_height)
 
 
 def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = None) -> dict:
@@ -78,9 +63,7 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
 def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after) -> dict:
     torch.manual_seed(cfg.seed)
     c, algo = cfg.collector, cfg.algo
-    env = make_train_env(cfg, c.num_envs, grasp_states)
-    env.set_seed(cfg.seed)
-    layout = env.base_env.dm_envs[0].task.layout
+    layout = make_dm_env(cfg, grasp_states=grasp_states).task.layout
     demos, n_demo = load_demos(cfg, layout)
     agent = Agent(layout.size, algo)
     losses = make_losses(agent.actor, agent.critic, agent.discriminator, algo)
@@ -112,26 +95,29 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         else:
             agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
         print(f"initialised from {source}")
-    if lessons:
-        set_lesson(env, lessons[state["lesson"]])
+
     # wall time counts on from the last logged update after a resume
     t_start = time.perf_counter() - (float(rows[-1]["wall_time"]) if rows else 0.0)
     for phase_index in range(state["phase"], len(phases)):
         phase = phases[phase_index]
         total = phase_total(cfg, phase)
-        remaining = total - state["phase_frames"]
-        if remaining > 0:  # 0: killed after the phase's last update, before it was closed
-            fpb = min(c.frames_per_batch, total)
-            fpb -= fpb % c.num_envs
-            collector = Collector(env, agent.actor, frames_per_batch=fpb, total_frames=remaining,
-                                  auto_register_policy_transforms=False)
-            bar = tqdm(total=total, initial=state["phase_frames"], desc=f"{cfg.task.name}/{cfg.stage.name} {phase.name}",
-                       unit="frame", disable=not cfg.logger.progress)
+        fpb = min(c.frames_per_batch, total)
+        fpb -= fpb % c.num_envs
+        bar = tqdm(total=total, initial=state["phase_frames"], desc=f"{cfg.task.name}/{cfg.stage.name} {phase.name}",
+                   unit="frame", disable=not cfg.logger.progress)
+        # the phase's last update may have been logged before a kill closed it: nothing remains
+        while state["phase_frames"] < total:
+            lesson = state["lesson"]
+            collector = make_collector(
+                cfg, agent.actor, frames_per_batch=fpb, total_frames=total - state["phase_frames"],
+                grasp_states=grasp_states, object_height=lessons[lesson].object_height if lessons else None,
+                seed=collector_seed(cfg.seed, state["update"]))
             t_collect = time.perf_counter()
             for batch in collector:
                 collect_s = time.perf_counter() - t_collect
                 t_update = time.perf_counter()
                 row = update(agent, losses, demos, n_demo, cfg, phase, batch, state["phase_frames"] / total)
+                sync_weights(collector)
                 update_s = time.perf_counter() - t_update
 
                 done = batch["next", "done"].squeeze(-1)
@@ -150,7 +136,6 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
                     current = lessons[state["lesson"]]
                     if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
                         state["lesson"] += 1
-                        set_lesson(env, lessons[state["lesson"]])
                         outcomes.clear()
                 bar.update(frames)
                 bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
@@ -161,16 +146,17 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
                     save(f"{SNAPSHOT}{state['update']:05d}.pt")
                 if stop_after is not None and state["update"] >= stop_after:
                     collector.shutdown()
-                    env.close()
+                    bar.close()
                     return {"final": None, "updates": state["update"], "rows": rows, "registered": False}
+                if state["lesson"] != lesson:
+                    break  # the next batch comes from worlds of the new lesson
                 t_collect = time.perf_counter()
-            bar.close()
             collector.shutdown()
+        bar.close()
         save(f"phase{phase_index}_{phase.name}.pt")
         state.update(phase=phase_index + 1, phase_frames=0)
         write_metrics(rows, run_dir)
         save(CHECKPOINT, resumable=True)  # a resume starts the next phase, never re-enters this one
-    env.close()
     final = save(FINAL)
     problem = run_folder.degenerate(rows, agent.state_dict())
     if problem is None:
@@ -205,11 +191,13 @@ def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress
     adv = batch["advantage"]
     batch["advantage"] = (adv - adv.mean()) / (adv.std() + 1e-8)  # over the whole buffer
     flat = batch.reshape(-1)
+    autocast = update_autocast(algo)
     stats = {k: [] for k in ("loss_objective", "loss_critic", "loss_entropy", "entropy", "gail_loss", "gp_loss")}
     for _ in range(algo.ppo.epochs):
         for idx in torch.randperm(flat.batch_size[0]).split(algo.ppo.minibatch):
             mb = flat[idx]
-            out = losses.ppo(mb)
+            with autocast:
+                out = losses.ppo(mb)
             loss = out["loss_objective"] + out["loss_critic"] + out["loss_entropy"] if phase.actor else out["loss_critic"]
             agent.optim.zero_grad()
             loss.backward()
@@ -222,7 +210,7 @@ def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress
                 stats_g = discriminator_step(agent, losses, mb, demos)
                 stats["gail_loss"].append(stats_g[0])
                 stats["gp_loss"].append(stats_g[1])
-    bc_loss = bc_step(agent, losses, demos, n_demo, algo, lr * bc_weight) if bc_weight > 0 else float("nan")
+    bc_loss = bc_step(agent, losses, demos, n_demo, algo, lr * bc_weight, autocast) if bc_weight > 0 else float("nan")
     done = batch["next", "done"].squeeze(-1)
     ended_success = batch["next", "success"].squeeze(-1)[done]
     ended_reward = batch["next", "episode_reward"].squeeze(-1)[done]
@@ -249,13 +237,21 @@ def discriminator_step(agent: Agent, losses, mb, demos) -> tuple[float, float]:
     return out["loss"].item(), out["gp_loss"].item()
 
 
-def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float) -> float:
+def update_autocast(algo) -> torch.autocast:
+    """The context of PPO's and BC's passes (``algo.update_dtype``); the networks return
+    float32, so losses, log-probabilities and ratios stay float32."""
+    dtype = getattr(torch, algo.update_dtype)
+    return torch.autocast("cpu", dtype=dtype, enabled=dtype != torch.float32)
+
+
+def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float, autocast) -> float:
     set_lr(agent.bc_optim, lr)
     batches = algo.bc.epochs * (algo.bc.batches_per_update or max(1, n_demo // algo.bc.minibatch))
     total = 0.0
     for _ in range(batches):
         expert = demos.sample()
-        loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
+        with autocast:
+            loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
         agent.bc_optim.zero_grad()
         loss.backward()
         agent.bc_optim.step()

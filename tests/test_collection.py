@@ -1,0 +1,84 @@
+"""The training collector in worker processes: lessons reach the workers, weights follow
+every update, and a config that cannot split its environments fails at start."""
+
+import pandas as pd
+import pytest
+import torch
+
+from vdemo.config import ConfigError, load_config, validate
+from vdemo.envs.observations import LAYOUTS
+from vdemo.training.agent import Agent
+from vdemo.training.collection import collector_seed, make_collector, sync_weights
+from vdemo.training.trainer import train
+
+WORKERS = ["task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false", "collector.workers=2"]
+
+
+def _log_prob_gap(agent, batch) -> float:
+    """Largest difference between the log-probabilities stored at collection and those of
+    ``agent``'s policy now: 0 when the batch was collected with its weights."""
+    td = batch.reshape(-1).select("observation", "action").clone()
+    keys = [("action", "move_log_prob"), ("action", "grip_log_prob")]
+    stored = [td[k].clone() for k in keys]
+    with torch.no_grad():
+        now = agent.actor.get_dist(td).log_prob(td)
+    return max(float((s - now[k]).abs().max()) for s, k in zip(stored, keys, strict=True))
+
+
+def test_workers_collect_with_the_weights_of_the_last_update():
+    cfg = load_config(WORKERS)
+    agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
+    collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=-1, seed=0)
+    batches = iter(collector)
+    try:
+        assert _log_prob_gap(agent, next(batches)) < 1e-4
+        with torch.no_grad():  # what an update does: new weights, new normaliser statistics
+            for p in agent.policy_params():
+                p.add_(0.3 * torch.randn_like(p))
+            agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
+        assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
+        sync_weights(collector)
+        assert _log_prob_gap(agent, next(batches)) < 1e-4
+    finally:
+        collector.shutdown()
+
+
+def test_workers_draw_the_lessons_object_heights():
+    cfg = load_config(WORKERS)
+    agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
+    collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=64, seed=3,
+                               object_height=[0.12, 0.13])
+    try:
+        batch = next(iter(collector))
+    finally:
+        collector.shutdown()
+    assert batch.shape == (4, 16)  # 2 workers x 2 envs, concatenated along the env dimension
+    corners = batch["observation"][:, 0, LAYOUTS["grasp"].slice("corners_rel_ee")].reshape(-1, 8, 3)
+    heights = corners[..., 2].amax(-1) - corners[..., 2].amin(-1)  # upright at reset
+    assert ((heights >= 0.12 - 1e-4) & (heights <= 0.13 + 1e-4)).all()
+
+
+@pytest.mark.slow
+def test_training_with_workers_moves_on_through_its_lessons(tmp_path):
+    lessons = ("'stage.lessons=[{object_height:[0.03,0.04],success_threshold:0.0,min_episodes:1},"
+               "{object_height:[0.12,0.13],success_threshold:0.0,min_episodes:1}]'")
+    cfg = load_config([*WORKERS, lessons.strip("'"), "preset.phase_frames=512", "task.max_steps=20"])
+    result = train(cfg, tmp_path)
+    assert result["final"] is not None
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    assert df["lesson"].iloc[0] == 0 and df["lesson"].iloc[-1] == 1
+
+
+def test_collector_seeds_differ_by_update():
+    assert collector_seed(0, 0) != collector_seed(0, 5) != collector_seed(1, 5)
+    assert collector_seed(0, 5) == collector_seed(0, 5)
+
+
+@pytest.mark.parametrize("override, key", [
+    (["collector.num_envs=5", "collector.workers=2"], "collector.workers"),
+    (["collector.workers=0"], "collector.workers"),
+    (["algo.update_dtype=float16"], "algo.update_dtype"),
+])
+def test_bad_collection_settings_fail_naming_the_key(override, key):
+    with pytest.raises(ConfigError, match=key):
+        validate(load_config(["task=grasp", *override]))
