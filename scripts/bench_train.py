@@ -1,17 +1,22 @@
 """Training speed against the physics limit, measured in the same run.
 
-    python scripts/bench_train.py [updates=8] [task=grasp stage=fixed_height ...overrides]
+    python scripts/bench_train.py [updates=8] [profile=20] [task=grasp stage=fixed_height ...overrides]
 
 Trains the first phase of a stage (collection + PPO + GAIL + BC, as scripts/train.py does)
 into a temporary folder for ``updates`` updates, stops before the run is registered, and
 prints the end-to-end training frames/s, the collection and update rates, the raw MuJoCo
 rate of the same scene on one core, and as its last line the ratio of training frames/s x
 physics steps per decision to raw steps/s x cores. The first update (start-up) is left out.
+``profile=N`` also prints the N functions of the training process with the most own time
+(cProfile; with ``collector.workers`` > 1 the workers' stepping is not in it).
 """
 
+import cProfile
+import io
 import itertools
 import logging
 import os
+import pstats
 import sys
 import tempfile
 
@@ -28,8 +33,12 @@ def _mean(rows, key: str) -> float:
 
 
 def main(argv: list[str]) -> None:
-    ours = [a for a in argv if a.startswith("updates=")]
-    updates = int(ours[-1].split("=", 1)[1]) if ours else 8
+    ours = [a for a in argv if a.startswith(("updates=", "profile="))]
+    given = dict(a.split("=", 1) for a in ours)
+    try:
+        updates, top = int(given.get("updates", 8)), int(given.get("profile", 0))
+    except ValueError as error:
+        raise ConfigError(f"updates= and profile= take whole numbers: {error}") from None
     if updates < 2:
         raise ConfigError(f"updates={updates}: give at least 2 (the first is start-up and not timed)")
     overrides = [a for a in argv if a not in ours]
@@ -41,8 +50,13 @@ def main(argv: list[str]) -> None:
     cores = len(os.sched_getaffinity(0))
     per_decision = round(cfg.env.physics.control_timestep / cfg.env.physics.timestep)
     raw = raw_physics_rate(cfg, 300_000)
+    profiler = cProfile.Profile() if top else None
     with tempfile.TemporaryDirectory() as run:
+        if profiler:
+            profiler.enable()
         result = train(cfg, run, stop_after=updates)
+        if profiler:
+            profiler.disable()
     all_rows = result["rows"]
     # a row's frames count within its phase: an update's batch is the step from the row before
     steps = [r["frames"] - (p["frames"] if p["phase_index"] == r["phase_index"] else 0)
@@ -57,6 +71,10 @@ def main(argv: list[str]) -> None:
     print(f"training: {frames} frames in {seconds:.1f} s over {len(rows)} updates = {fps:,.0f} frames/s "
           f"(collection {_mean(rows, 'collect_fps'):,.0f} frames/s, update {_mean(rows, 'update_fps'):,.0f} frames/s)")
     print(f"raw MuJoCo physics: {raw:,.0f} steps/s on one core; {per_decision} steps per decision; {cores} cores")
+    if profiler:
+        out = io.StringIO()
+        pstats.Stats(profiler, stream=out).sort_stats("tottime").print_stats(top)
+        print(f"profile (training process, own time, under cProfile):{out.getvalue().split('Ordered by', 1)[1]}")
     print(f"ratio to physics limit: {fps * per_decision / (raw * cores):.1%}")
 
 

@@ -36,6 +36,22 @@ def test_bench_train_prints_the_ratio_to_the_physics_limit_and_registers_nothing
     assert after == before
     bad = run("scripts/bench_train.py", "updates=1")
     assert bad.returncode != 0 and bad.stderr.startswith("error: updates=1")
+    bad = run("scripts/bench_train.py", "profile=many")
+    assert bad.returncode != 0 and bad.stderr.startswith("error: updates= and profile=")
+
+
+def test_bench_train_profiles_a_run_with_worker_processes():
+    out = run("scripts/bench_train.py", "updates=2", "preset=tiny", "collector.workers=2", "profile=5")
+    assert out.returncode == 0, out.stderr
+    profile = out.stdout.split("profile (training process", 1)[1]
+    assert "tottime" in profile and profile.count("\n") > 5
+    assert out.stdout.strip().splitlines()[-1].startswith("ratio to physics limit: ")
+    assert "Warning" not in out.stderr, out.stderr  # TorchRL's collector and buffer notes stay quiet
+
+
+def test_train_runs_an_experiment_only_into_a_named_folder(tmp_path):
+    out = run("scripts/train.py", "experiment=grasp_and_lift", "preset=tiny", f"hydra.run.dir={tmp_path}")
+    assert out.returncode != 0 and "error: experiment=grasp_and_lift: give out=<folder>" in out.stderr
 
 
 def test_train_rejects_a_misspelt_key(tmp_path):

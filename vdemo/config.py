@@ -13,6 +13,8 @@ from pathlib import Path
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
+from vdemo.experiment_config import ExperimentConfig
+
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place")
 GRASP_TYPES = ("top", "side")
@@ -243,6 +245,7 @@ class LoggerConfig:
 class PresetConfig:
     name: str = "default"
     phase_frames: int | None = None  # frames of every phase; None: each phase's own frames
+    max_phase_frames: int | None = None  # upper bound on every phase, an experiment's recipe included (tiny)
 
 
 @dataclass
@@ -292,6 +295,8 @@ class VdemoConfig:
     init_from: str | None = None  # overrides stage.init_from
     seed: int = 0
     num_envs: int = 1
+    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)  # a whole recipe (experiment=<name>)
+    out: str | None = None  # an experiment's folder
 
 
 def register_configs() -> None:
@@ -304,6 +309,7 @@ def register_configs() -> None:
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     cs.store(group="preset", name="preset_schema", node=PresetConfig)
+    cs.store(group="experiment", name="experiment_schema", node=ExperimentConfig)
 
 
 def compose(config_name: str, overrides: list[str] | None = None) -> DictConfig:
@@ -457,8 +463,9 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "collector.frames_per_batch", 1, None)
     _range(cfg, "algo.ppo.minibatch", 1, None)
     _range(cfg, "algo.ppo.epochs", 1, None)
-    if cfg.preset.phase_frames is not None:
-        _range(cfg, "preset.phase_frames", 1, None)
+    for key in ("preset.phase_frames", "preset.max_phase_frames"):
+        if OmegaConf.select(cfg, key) is not None:
+            _range(cfg, key, 1, None)
     _phases(cfg)
     _above(cfg, "algo.ppo.gamma", 0.0, 1.0)
     _above(cfg, "algo.ppo.lmbda", 0.0, 1.0)

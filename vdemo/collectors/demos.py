@@ -183,9 +183,11 @@ def check_layout(stored: dict, layout: Layout, where) -> None:
         )
 
 
-def demo_buffer(dataset: DemoDataset, batch_size: int, transform=None) -> TensorDictReplayBuffer:
+def demo_buffer(dataset: DemoDataset, batch_size: int | None = None, transform=None) -> TensorDictReplayBuffer:
     """A replay buffer of expert transitions, sampled uniformly (GAIL and BC both use it).
-    ``transform`` maps the transitions once before storing (e.g. into policy action space)."""
+    ``transform`` maps the transitions once before storing (e.g. into policy action space).
+    Without ``batch_size`` every ``sample`` names its size (GAIL's follows the PPO minibatch,
+    whose last one is shorter; TorchRL warns when a sample's size differs from the default)."""
     data = dataset.transitions()
     if transform is not None:
         data = transform(data)

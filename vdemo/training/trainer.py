@@ -44,23 +44,24 @@ def load_demos(cfg, layout):
         td.set(MOVE, env_to_policy(td.get(MOVE), scale, offset))
         return td
 
-    buffer = demo_buffer(data, cfg.algo.bc.minibatch, transform=to_policy_space)
+    buffer = demo_buffer(data, transform=to_policy_space)
     return buffer, len(buffer)
 
 
-def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = None) -> dict:
+def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = None, register: bool = True) -> dict:
     """Train every phase of the stage into ``run_dir``; ``stop_after`` ends the run after that
     many updates without finishing it (what a kill does; tests use it to check ``resume``).
-    Place runs start from grasp end states (``grasp_states``, else built into the run folder)."""
+    Place runs start from grasp end states (``grasp_states``, else built into the run folder).
+    ``register``: a finished, sound run becomes ``latest:<task>/<stage>``."""
     run_dir = Path(run_dir)
     phases, init_from = stage_plan(cfg)
     with run_folder.claim(cfg, run_dir) as saved:
         if grasp_states is None and cfg.task.name == "place":
             grasp_states = grasp_states_for_place(cfg, run_dir)
-        return _train(cfg, run_dir, phases, init_from, saved, grasp_states, stop_after)
+        return _train(cfg, run_dir, phases, init_from, saved, grasp_states, stop_after, register)
 
 
-def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after) -> dict:
+def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after, register) -> dict:
     torch.manual_seed(cfg.seed)
     c, algo = cfg.collector, cfg.algo
     layout = make_dm_env(cfg, grasp_states=grasp_states).task.layout
@@ -159,16 +160,17 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         save(CHECKPOINT, resumable=True)  # a resume starts the next phase, never re-enters this one
     final = save(FINAL)
     problem = run_folder.degenerate(rows, agent.state_dict())
-    if problem is None:
+    if problem is None and register:
         ckpt.register_latest(cfg.task.name, cfg.stage.name, final)
-    else:
+    elif problem is not None:
         print(f"not registered as latest:{cfg.task.name}/{cfg.stage.name}: {problem}")
-    return {"final": str(final), "updates": state["update"], "rows": rows, "registered": problem is None,
+    return {"final": str(final), "updates": state["update"], "rows": rows, "registered": problem is None and register,
             "problem": problem}
 
 
 def phase_total(cfg, phase) -> int:
-    return cfg.preset.phase_frames or phase.frames
+    frames = cfg.preset.phase_frames or phase.frames
+    return min(frames, cfg.preset.max_phase_frames) if cfg.preset.max_phase_frames else frames
 
 
 def update(agent: Agent, losses, demos, n_demo: int, cfg, phase, batch, progress: float) -> dict:
@@ -249,7 +251,7 @@ def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float, autocast)
     batches = algo.bc.epochs * (algo.bc.batches_per_update or max(1, n_demo // algo.bc.minibatch))
     total = 0.0
     for _ in range(batches):
-        expert = demos.sample()
+        expert = demos.sample(algo.bc.minibatch)
         with autocast:
             loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
         agent.bc_optim.zero_grad()

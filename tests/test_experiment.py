@@ -1,0 +1,92 @@
+"""Experiments: a skill's whole recipe composes, fails on bad input before any work, runs end
+to end with preset=tiny (train, select, package, evaluate) and resumes where a kill stopped it."""
+
+import json
+
+import pandas as pd
+import pytest
+import yaml
+from omegaconf import OmegaConf
+
+from vdemo.config import CONF_DIR, ConfigError, load_config
+from vdemo.training.checkpoint import registry_root
+from vdemo.training.experiment import STATE, plan, run_experiment
+
+EXPERIMENTS = sorted(p.stem for p in (CONF_DIR / "experiment").glob("*.yaml"))
+
+
+def command(out, *extra):
+    return ["experiment=grasp_and_lift", "preset=tiny", "logger.progress=false", f"out={out}", *extra]
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_every_shipped_experiment_composes_and_plans(name, tmp_path):
+    line = [f"experiment={name}", f"out={tmp_path}"]
+    steps = plan(load_config(line), line, tmp_path)
+    assert [s.kind for s in steps][-2:] == ["package", "evaluate"]
+    assert all(s.overrides for s in steps if s.kind == "train")
+
+
+def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
+    line = command(tmp_path)
+    steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}
+    frames = {name: load_config(s.overrides).stage.phases for name, s in steps.items() if s.kind == "train"}
+    assert [p.frames for p in frames["fixed_height"]] == [1_000_000, 1_000_000]
+    assert sum(p.frames for ps in frames.values() for p in ps) == 9_000_000
+    assert load_config(steps["focus3"].overrides).seed == 1  # seed_offset 1, as the packaged phase 3b
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"steps": [{"name": "a", "train": ["task=grasp"], "init_from": "b"}]}, r"steps.0.init_from='b'"),
+    ({"steps": [{"name": "a", "train": ["task.max_stepz=3"]}]}, r"steps.0 \(a\).train: .*max_stepz"),
+    ({"steps": [{"name": "a"}]}, "give exactly one of"),
+    ({"steps": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
+    ({"steps": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
+    ({"skill": "no_such_skill"}, "experiment.skill=no_such_skill"),
+])
+def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):
+    cfg = load_config(command(tmp_path))
+    cfg.experiment = OmegaConf.merge(cfg.experiment, change)
+    with pytest.raises(ConfigError, match=message):
+        plan(cfg, command(tmp_path), tmp_path)
+
+
+def test_an_experiment_needs_an_empty_out_folder(tmp_path):
+    with pytest.raises(ConfigError, match="give out="):
+        run_experiment(load_config(["experiment=grasp_and_lift", "preset=tiny"]), [])
+    (tmp_path / "something").write_text("x")
+    with pytest.raises(ConfigError, match="is not empty"):
+        run_experiment(load_config(command(tmp_path)), command(tmp_path))
+
+
+@pytest.mark.slow
+def test_the_tiny_chain_runs_end_to_end_and_resumes_where_it_was_killed(tmp_path):
+    registry = sorted(registry_root().rglob("*")) if registry_root().exists() else []
+    out = tmp_path / "exp"
+    stopped = run_experiment(load_config(command(out)), command(out), stop_after=("focus1", 1))
+    assert stopped["stopped"] == "focus1" and stopped["done"] == ["fixed_height", "random_height"]
+    first = (out / "fixed_height" / "final.pt").stat().st_mtime_ns
+    with pytest.raises(ConfigError, match="resume=true"):
+        run_experiment(load_config(command(out)), command(out))
+    with pytest.raises(ConfigError, match="another recipe or command line"):
+        run_experiment(load_config(command(out, "seed=3", "resume=true")), command(out, "seed=3", "resume=true"))
+
+    result = run_experiment(load_config(command(out, "resume=true")), command(out, "resume=true"))
+    assert result["stopped"] is None
+    assert result["done"] == ["fixed_height", "random_height", "focus1", "focus2", "focus3", "top_weights",
+                              "package", "evaluate"]
+    assert (out / "fixed_height" / "final.pt").stat().st_mtime_ns == first  # finished steps are not run again
+    assert list(pd.read_csv(out / "focus1" / "metrics.csv")["update"]) == [1, 2]  # resumed, nothing repeated
+    skill = out / "grasp_and_lift"
+    spec = yaml.safe_load((skill / "skill.yaml").read_text())
+    assert spec["implementation"]["trained"] and spec["implementation"]["by_grasp_type"] == {"top": "top"}
+    assert (skill / "policy.pt").is_file() and (skill / "top" / "policy.pt").is_file()
+    assert sorted(p.name for p in skill.glob("metrics_*.csv")) == [
+        "metrics_0_fixed_height.csv", "metrics_1_random_height.csv", "metrics_2_focus1.csv", "metrics_3_focus2.csv"]
+    assert [p.name for p in (skill / "top").glob("metrics_*.csv")] == ["metrics_4_focus3.csv"]
+    report = json.loads((skill / "evaluation.json").read_text())
+    assert set(report) == {"top", "side"} and report["top"]["seeds"] == 2
+    state = json.loads((out / STATE).read_text())
+    assert state["done"]["top_weights"]["weights"].endswith("final.pt")  # no snapshot in 2 updates: the end
+    assert (out / "top_weights" / "selection.csv").is_file()
+    assert (sorted(registry_root().rglob("*")) if registry_root().exists() else []) == registry

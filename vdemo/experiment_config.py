@@ -1,0 +1,63 @@
+"""Typed schema of an experiment: a skill's whole recipe as an ordered list of steps
+(``conf/experiment/*.yaml``, run by ``vdemo/training/experiment.py``).
+
+Each step does one thing: ``train`` a run (root-config overrides, optionally from an earlier
+step's weights), ``select`` the best snapshot of a training step on its own seeds, make
+``grasp_states`` from a grasp skill, ``package`` runs into the skill folder, or ``evaluate``
+the packaged skill. Steps refer to earlier steps by name; ``{out}`` in a value is the
+experiment's output folder and ``{grasp_skill}`` the grasp skill a place recipe starts from.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+STEP_KINDS = ("train", "select", "grasp_states", "package", "evaluate")
+
+
+@dataclass
+class GraspStatesStepConfig:
+    policy: str = "{grasp_skill}"  # a skill folder, checkpoint or latest:<task>/<stage>
+    n: int = 500
+    seed: int = 7
+
+
+@dataclass
+class PackageStepConfig:
+    runs: list[str] = field(default_factory=list)  # train steps, in training order: the skill's lineage
+    weights: str | None = None  # a select step whose choice are the weights; None: the last run's final
+    by_grasp_type: dict[str, str] = field(default_factory=dict)  # grasp type -> select or train step acting for it
+
+
+@dataclass
+class EvaluateStepConfig:
+    grasp_states: str | None = None  # place: a grasp_states step giving the starts
+
+
+@dataclass
+class ExperimentStepConfig:
+    name: str = ""
+    train: list[str] | None = None  # overrides of the root config, after the command line's
+    init_from: str | None = None  # train: an earlier train or select step's weights
+    starts: str | None = None  # train (place): a grasp_states step whose states the episodes start from
+    seed_offset: int = 0  # train: the run's seed is the experiment's seed plus this
+    select: str | None = None  # a train step (run with logger.snapshot_every) whose weights are ranked
+    grasp_states: GraspStatesStepConfig | None = None
+    package: PackageStepConfig | None = None
+    evaluate: EvaluateStepConfig | None = None
+
+
+@dataclass
+class ExperimentConfig:
+    name: str | None = None  # None: scripts/train.py trains one stage
+    skill: str | None = None  # the skill folder under out/ (its spec is copied from skills/<skill>)
+    grasp_skill: str = "{out}/grasp_and_lift"  # what {grasp_skill} stands for
+    steps: list[ExperimentStepConfig] = field(default_factory=list)
+    # the ranking of snapshots (on seeds the report does not use) and the final report
+    select_episodes: int = 200
+    select_seeds: int = 2
+    select_first_seed: int = 100
+    select_grasp_types: list[str] = field(default_factory=lambda: ["top", "side"])
+    evaluate_episodes: int = 200
+    evaluate_seeds: int = 5
+    max_grasp_states: int | None = None  # caps grasp_states steps' n (preset=tiny)

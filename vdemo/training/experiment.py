@@ -1,0 +1,244 @@
+"""Run an experiment: a packaged skill's whole recipe (``conf/experiment/*.yaml``) into one
+folder, unattended.
+
+    python scripts/train.py experiment=grasp_and_lift seed=1 out=runs/exp_seed1
+    python scripts/train.py experiment=grasp_and_lift seed=1 out=runs/exp_seed1 resume=true
+
+Every step is checked (names, references, each training step's composed config) before the
+first one runs. ``experiment.json`` in the folder records each finished step and what it
+made, rewritten atomically after every step: a resumed experiment skips finished steps, and
+a killed training step goes on from its checkpoint, losing nothing. A killed ``select``,
+``grasp_states``, ``package`` or ``evaluate`` step runs again from its start (they keep no
+partial state). Training runs are not registered as ``latest``: an experiment leaves the
+user's registry alone. Why by hand: Hydra runs one job per config; a chain whose steps feed
+each other (weights, a chosen snapshot, grasp states, a skill folder) is not a sweep.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+from omegaconf import OmegaConf
+
+from vdemo import storage
+from vdemo.config import GRASP_TYPES, ConfigError, load_config, repo_path
+from vdemo.experiment_config import STEP_KINDS
+from vdemo.skills.repository import SPEC
+from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
+
+STATE = "experiment.json"
+# keys of the command line that belong to the experiment, not to its steps' configs
+OWN_KEYS = ("experiment", "out", "resume", "overwrite", "hydra")
+
+
+@dataclass
+class Step:
+    name: str
+    kind: str
+    spec: object  # the step's entry of experiment.steps
+    overrides: list[str] | None = None  # train: the run's config, as composed
+
+
+def step_overrides(command_line: list[str]) -> list[str]:
+    """The command line's overrides that every training step inherits (preset=, seed=, ...)."""
+    return [o for o in command_line if o.lstrip("+~").split("=", 1)[0].split(".", 1)[0] not in OWN_KEYS]
+
+
+def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
+    """The experiment's steps, validated, with each training step's overrides; fails naming the
+    step and key before any work."""
+    exp = cfg.experiment
+    if not exp.steps:
+        raise ConfigError(f"experiment={exp.name}: experiment.steps is empty")
+    if exp.skill is None or not (repo_path("skills") / exp.skill / SPEC).is_file():
+        raise ConfigError(f"experiment.skill={exp.skill}: no skills/{exp.skill}/{SPEC} to copy the spec from")
+    for t in exp.select_grasp_types:
+        if t not in GRASP_TYPES:
+            raise ConfigError(f"experiment.select_grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
+    inherited = step_overrides(command_line)
+    steps: list[Step] = []
+    for i, s in enumerate(exp.steps):
+        where = f"experiment.steps.{i}"
+        kinds = [k for k in STEP_KINDS if s.get(k) is not None]
+        if len(kinds) != 1:
+            raise ConfigError(f"{where} ({s.name or 'unnamed'}): give exactly one of {', '.join(STEP_KINDS)}; got {kinds}")
+        if not s.name or any(c in s.name for c in "/\\ ") or s.name in (x.name for x in steps):
+            raise ConfigError(f"{where}.name={s.name!r}: each step needs a unique name usable as a folder")
+        step = Step(s.name, kinds[0], s)
+        before = {x.name: x.kind for x in steps}
+
+        def ref(key: str, value, allowed: tuple[str, ...]):
+            if value not in before or before[value] not in allowed:
+                raise ConfigError(f"{where}.{key}={value!r}: name an earlier step of kind {' or '.join(allowed)}")
+
+        if step.kind == "train":
+            if s.init_from is not None:
+                ref("init_from", s.init_from, ("train", "select"))
+            if s.starts is not None:
+                ref("starts", s.starts, ("grasp_states",))
+            step.overrides = [*inherited, *(fill(o, cfg, out) for o in s.train), f"seed={cfg.seed + s.seed_offset}"]
+            if s.init_from is not None:
+                step.overrides.append(f"init_from={out / s.init_from / FINAL}")  # a placeholder until it exists
+            try:
+                load_config(step.overrides)
+            except Exception as error:  # noqa: BLE001 - Hydra's and the schema's errors alike
+                raise ConfigError(f"{where} ({s.name}).train: {error}") from None
+        elif step.kind == "select":
+            ref("select", s.select, ("train",))
+        elif step.kind == "package":
+            for j, run in enumerate(s.package.runs):
+                ref(f"package.runs.{j}", run, ("train",))
+            if not s.package.runs:
+                raise ConfigError(f"{where}.package.runs is empty")
+            if s.package.weights is not None:
+                ref("package.weights", s.package.weights, ("select",))
+            for t, source in s.package.by_grasp_type.items():
+                if t not in GRASP_TYPES:
+                    raise ConfigError(f"{where}.package.by_grasp_type.{t}: not a grasp type of {GRASP_TYPES}")
+                ref(f"package.by_grasp_type.{t}", source, ("train", "select"))
+        elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
+            ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
+        steps.append(step)
+    return steps
+
+
+def fill(value: str, cfg, out: Path) -> str:
+    grasp_skill = cfg.experiment.grasp_skill.replace("{out}", str(out))
+    return value.replace("{grasp_skill}", grasp_skill).replace("{out}", str(out))
+
+
+def run_experiment(cfg, command_line: list[str], *, stop_after: tuple[str, int] | None = None) -> dict:
+    """Run (or resume) the experiment of ``cfg`` into ``cfg.out``. ``stop_after=(step, n)``
+    stops that training step after ``n`` updates, as a kill would (tests)."""
+    if cfg.out is None:
+        raise ConfigError(f"experiment={cfg.experiment.name}: give out=<folder> for its runs and skill")
+    out = repo_path(cfg.out)
+    steps = plan(cfg, command_line, out)
+    state_path = out / STATE
+    recipe = {"experiment": OmegaConf.to_container(cfg.experiment, resolve=True), "overrides": step_overrides(command_line),
+              "seed": cfg.seed}
+    if state_path.is_file():
+        state = json.loads(state_path.read_text())
+        if not cfg.resume:
+            raise ConfigError(f"out={cfg.out} holds an experiment ({STATE}); pass resume=true to continue it, "
+                              "or choose another out=")
+        if state["recipe"] != recipe:
+            raise ConfigError(f"resume=true: {state_path} was started with another recipe or command line; "
+                              f"it had {state['recipe']['overrides']} and seed {state['recipe']['seed']}")
+    elif out.exists() and any(out.iterdir()):
+        raise ConfigError(f"out={cfg.out} is not empty and holds no {STATE}; choose another out=")
+    else:
+        state = {"recipe": recipe, "done": {}}
+    out.mkdir(parents=True, exist_ok=True)
+    for step in steps:
+        if step.name in state["done"]:
+            continue
+        print(f"experiment {cfg.experiment.name}: step {step.name} ({step.kind})")
+        made = RUNNERS[step.kind](cfg, step, out, state["done"], stop_after)
+        if made is None:  # stopped (stop_after)
+            return {"out": str(out), "done": list(state["done"]), "stopped": step.name}
+        state["done"][step.name] = made
+        storage.write_text_atomic(state_path, json.dumps(state, indent=1))
+    return {"out": str(out), "done": list(state["done"]), "stopped": None, "steps": state["done"]}
+
+
+def weights_of(name: str, done: dict) -> Path:
+    return Path(done[name]["weights"])
+
+
+def _train(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.envs.grasp_states import load_grasp_states
+    from vdemo.training.trainer import train
+
+    run_dir = out / step.name
+    overrides = [o for o in step.overrides if not o.startswith("init_from=")]
+    if step.spec.init_from is not None:
+        overrides.append(f"init_from={weights_of(step.spec.init_from, done)}")
+    if (run_dir / CHECKPOINT).is_file():
+        overrides.append("resume=true")
+    starts = load_grasp_states(done[step.spec.starts]["grasp_states"]) if step.spec.starts else None
+    limit = stop_after[1] if stop_after and stop_after[0] == step.name else None
+    result = train(load_config(overrides), run_dir, grasp_states=starts, stop_after=limit, register=False)
+    if result["final"] is None:
+        return None
+    if result["problem"] is not None:
+        raise ConfigError(f"step {step.name}: the run in {run_dir} is degenerate ({result['problem']}); "
+                          "the experiment stops before a later step builds on it")
+    return {"run": str(run_dir), "weights": result["final"], "updates": result["updates"]}
+
+
+def _select(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.training.evaluate import rank_checkpoints
+
+    e = cfg.experiment
+    run = Path(done[step.spec.select]["run"])
+    paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + [run / FINAL]
+    ranking = rank_checkpoints(paths, e.select_episodes, e.select_seeds, e.select_first_seed, tuple(e.select_grasp_types))
+    folder = out / step.name
+    folder.mkdir(exist_ok=True)
+    ranking.to_csv(folder / "selection.csv", index=False)
+    best = ranking.iloc[0]
+    print(f"  chose {best['checkpoint']} (mean {best['mean']:.3f} on seeds {e.select_first_seed}+)")
+    return {"run": str(run), "weights": str(best["checkpoint"]), "mean": float(best["mean"])}
+
+
+def _grasp_states(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.envs.grasp_states import save_grasp_states
+    from vdemo.training.place_starts import collect_policy_grasp_states, load_grasp_policy
+
+    g = step.spec.grasp_states
+    n = min(g.n, cfg.experiment.max_grasp_states or g.n)
+    source = fill(g.policy, cfg, out)
+    policy, _ = load_grasp_policy(source)
+    world = load_config(["task=grasp", "stage=random_height", f"seed={g.seed}"])
+    records, episodes = collect_policy_grasp_states(policy, world, n, seed=g.seed * 10_000)
+    if not records:
+        raise ConfigError(f"step {step.name}: the grasp policy {source} succeeded in none of {episodes} episodes")
+    path = save_grasp_states(out / step.name, records, source=f"policy {source}: {len(records)} successes in {episodes} episodes")
+    return {"grasp_states": str(path), "n": len(records), "episodes": episodes}
+
+
+def _package(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.skills.package import package_run
+
+    p = step.spec.package
+    skill_dir = out / cfg.experiment.skill
+    if not (skill_dir / SPEC).is_file():  # the skill's symbolic spec, without the packaged skill's weights
+        spec = yaml.safe_load((repo_path("skills") / cfg.experiment.skill / SPEC).read_text())
+        spec["implementation"] = {k: v for k, v in spec["implementation"].items() if k not in ("by_grasp_type", "artifacts")}
+        spec["implementation"]["trained"] = False
+        skill_dir.mkdir(parents=True, exist_ok=True)
+        (skill_dir / SPEC).write_text(yaml.safe_dump(spec, sort_keys=False))
+    runs = [Path(done[r]["run"]) for r in p.runs]
+    weights = weights_of(p.weights, done) if p.weights is not None else None
+    package_run(runs, skill_dir, weights=weights)
+    for grasp_type, source in p.by_grasp_type.items():  # the run those weights come from ends their lineage
+        run = Path(done[source]["run"])
+        package_run(runs if run in runs else [*runs, run], skill_dir, weights=weights_of(source, done),
+                    grasp_type=grasp_type)
+    return {"skill": str(skill_dir)}
+
+
+def _evaluate(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.envs.grasp_states import load_grasp_states
+    from vdemo.skills.policy import load_skill_policy
+    from vdemo.training.evaluate import evaluate, evaluation_config
+
+    e = cfg.experiment
+    skill_dir = out / e.skill
+    policy, skill_cfg = load_skill_policy(skill_dir)
+    starts = step.spec.evaluate.grasp_states
+    states = load_grasp_states(done[starts]["grasp_states"]) if starts else None
+    report = evaluate(policy, evaluation_config(skill_cfg), e.evaluate_episodes, e.evaluate_seeds, grasp_states=states)
+    path = skill_dir / "evaluation.json"
+    storage.write_text_atomic(path, json.dumps(report, indent=1, allow_nan=False))
+    for kind, r in report.items():
+        print(f"  {kind}: {100 * r['mean']:.1f} % over {r['seeds']} seeds x {r['episodes']} episodes")
+    return {"evaluation": str(path), **{kind: r["mean"] for kind, r in report.items()}}
+
+
+RUNNERS = {"train": _train, "select": _select, "grasp_states": _grasp_states, "package": _package,
+           "evaluate": _evaluate}
