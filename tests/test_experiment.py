@@ -9,8 +9,9 @@ import yaml
 from omegaconf import OmegaConf
 
 from vdemo.config import CONF_DIR, ConfigError, load_config
+from vdemo.training import checkpoint as ckpt
 from vdemo.training.checkpoint import registry_root
-from vdemo.training.experiment import STATE, plan, run_experiment
+from vdemo.training.experiment import plan, run_experiment, state_name
 
 EXPERIMENTS = sorted(p.stem for p in (CONF_DIR / "experiment").glob("*.yaml"))
 
@@ -21,7 +22,7 @@ def command(out, *extra):
 
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_every_shipped_experiment_composes_and_plans(name, tmp_path):
-    line = [f"experiment={name}", f"out={tmp_path}"]
+    line = [f"experiment={name}", f"out={tmp_path}", "experiment.grasp_skill=skills/grasp_and_lift"]
     steps = plan(load_config(line), line, tmp_path)
     assert [s.kind for s in steps][-2:] == ["package", "evaluate"]
     assert all(s.overrides for s in steps if s.kind == "train")
@@ -51,11 +52,17 @@ def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):
         plan(cfg, command(tmp_path), tmp_path)
 
 
-def test_an_experiment_needs_an_empty_out_folder(tmp_path):
+def test_place_names_the_grasp_skill_it_needs(tmp_path):
+    line = ["experiment=place", f"out={tmp_path}"]
+    with pytest.raises(ConfigError, match=r"place_starts\).grasp_states.policy: .*run experiment=grasp_and_lift"):
+        plan(load_config(line), line, tmp_path)
+
+
+def test_an_experiment_does_not_write_over_another_run(tmp_path):
     with pytest.raises(ConfigError, match="give out="):
         run_experiment(load_config(["experiment=grasp_and_lift", "preset=tiny"]), [])
-    (tmp_path / "something").write_text("x")
-    with pytest.raises(ConfigError, match="is not empty"):
+    (tmp_path / "focus2").mkdir()
+    with pytest.raises(ConfigError, match=r"already holds \['focus2'\]"):
         run_experiment(load_config(command(tmp_path)), command(tmp_path))
 
 
@@ -86,7 +93,22 @@ def test_the_tiny_chain_runs_end_to_end_and_resumes_where_it_was_killed(tmp_path
     assert [p.name for p in (skill / "top").glob("metrics_*.csv")] == ["metrics_4_focus3.csv"]
     report = json.loads((skill / "evaluation.json").read_text())
     assert set(report) == {"top", "side"} and report["top"]["seeds"] == 2
-    state = json.loads((out / STATE).read_text())
+    state = json.loads((out / state_name("grasp_and_lift")).read_text())
     assert state["done"]["top_weights"]["weights"].endswith("final.pt")  # no snapshot in 2 updates: the end
     assert (out / "top_weights" / "selection.csv").is_file()
     assert (sorted(registry_root().rglob("*")) if registry_root().exists() else []) == registry
+
+
+@pytest.mark.slow
+def test_the_tiny_place_chain_records_demos_and_starts_from_the_grasp_skill(tmp_path):
+    line = ["experiment=place", "preset=tiny", "logger.progress=false", f"out={tmp_path}",
+            "experiment.grasp_skill=skills/grasp_and_lift"]
+    result = run_experiment(load_config(line), line)
+    assert result["stopped"] is None and result["done"][-2:] == ["package", "evaluate"]
+    state = json.loads((tmp_path / state_name("place")).read_text())["done"]
+    assert state["place_starts"]["n"] == 4 and state["report_starts"]["n"] == 4  # experiment.max_grasp_states
+    assert len(list((tmp_path / "place_demos200" / "episodes").iterdir())) == 2  # experiment.max_demos
+    trained = ckpt.load(tmp_path / "place_demos" / "final.pt")["config"]
+    assert trained["algo"]["demos"] == str(tmp_path / "place_demos200") and trained["task"]["place_shaping"] == 2.0
+    report = json.loads((tmp_path / "place" / "evaluation.json").read_text())
+    assert set(report) == {"place"}

@@ -2,8 +2,8 @@
 (``conf/experiment/*.yaml``, run by ``vdemo/training/experiment.py``).
 
 Each step does one thing: ``train`` a run (root-config overrides, optionally from an earlier
-step's weights), ``select`` the best snapshot of a training step on its own seeds, make
-``grasp_states`` from a grasp skill, ``package`` runs into the skill folder, or ``evaluate``
+step's weights), ``select`` the best snapshot of a training step on its own seeds, record
+scripted ``demos`` (root-config overrides), make ``grasp_states`` from a grasp skill, ``package`` runs into the skill folder, or ``evaluate``
 the packaged skill. Steps refer to earlier steps by name; ``{out}`` in a value is the
 experiment's output folder and ``{grasp_skill}`` the grasp skill a place recipe starts from.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-STEP_KINDS = ("train", "select", "grasp_states", "package", "evaluate")
+STEP_KINDS = ("train", "select", "demos", "grasp_states", "package", "evaluate")
 
 
 @dataclass
@@ -42,6 +42,7 @@ class ExperimentStepConfig:
     starts: str | None = None  # train (place): a grasp_states step whose states the episodes start from
     seed_offset: int = 0  # train: the run's seed is the experiment's seed plus this
     select: str | None = None  # a train step (run with logger.snapshot_every) whose weights are ranked
+    demos: list[str] | None = None  # overrides for the scripted recorder; written to <out>/<step>
     grasp_states: GraspStatesStepConfig | None = None
     package: PackageStepConfig | None = None
     evaluate: EvaluateStepConfig | None = None
@@ -61,3 +62,4 @@ class ExperimentConfig:
     evaluate_episodes: int = 200
     evaluate_seeds: int = 5
     max_grasp_states: int | None = None  # caps grasp_states steps' n (preset=tiny)
+    max_demos: int | None = None  # caps demos steps' demos.n (preset=tiny)

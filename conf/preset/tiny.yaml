@@ -11,4 +11,4 @@ algo:
   ppo: {minibatch: 64, epochs: 1, hidden: [32, 32]}
   gail: {hidden: [16, 16]}
   bc: {minibatch: 64, batches_per_update: 2}
-experiment: {select_episodes: 2, select_seeds: 1, evaluate_episodes: 2, evaluate_seeds: 2, max_grasp_states: 4}
+experiment: {select_episodes: 2, select_seeds: 1, evaluate_episodes: 2, evaluate_seeds: 2, max_grasp_states: 4, max_demos: 2}

@@ -5,11 +5,11 @@ folder, unattended.
     python scripts/train.py experiment=grasp_and_lift seed=1 out=runs/exp_seed1 resume=true
 
 Every step is checked (names, references, each training step's composed config) before the
-first one runs. ``experiment.json`` in the folder records each finished step and what it
+first one runs. ``<experiment>.experiment.json`` in the folder records each finished step and what it
 made, rewritten atomically after every step: a resumed experiment skips finished steps, and
-a killed training step goes on from its checkpoint, losing nothing. A killed ``select``,
-``grasp_states``, ``package`` or ``evaluate`` step runs again from its start (they keep no
-partial state). Training runs are not registered as ``latest``: an experiment leaves the
+a killed training step goes on from its checkpoint and a killed recording appends to its
+episodes, losing nothing. A killed ``select``, ``grasp_states``, ``package`` or ``evaluate``
+step runs again from its start (they keep no partial state). Training runs are not registered as ``latest``: an experiment leaves the
 user's registry alone. Why by hand: Hydra runs one job per config; a chain whose steps feed
 each other (weights, a chosen snapshot, grasp states, a skill folder) is not a sweep.
 """
@@ -29,7 +29,11 @@ from vdemo.experiment_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
 
-STATE = "experiment.json"
+def state_name(experiment: str) -> str:
+    """The file in the output folder that records an experiment's finished steps; several
+    experiments may share a folder (place starts from the grasp skill made beside it)."""
+    return f"{experiment}.experiment.json"
+
 # keys of the command line that belong to the experiment, not to its steps' configs
 OWN_KEYS = ("experiment", "out", "resume", "overwrite", "hydra")
 
@@ -88,6 +92,12 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
                 raise ConfigError(f"{where} ({s.name}).train: {error}") from None
         elif step.kind == "select":
             ref("select", s.select, ("train",))
+        elif step.kind == "demos":
+            step.overrides = demo_overrides(cfg, [fill(o, cfg, out) for o in s.demos], out / s.name)
+            try:
+                load_config(step.overrides)
+            except Exception as error:  # noqa: BLE001
+                raise ConfigError(f"{where} ({s.name}).demos: {error}") from None
         elif step.kind == "package":
             for j, run in enumerate(s.package.runs):
                 ref(f"package.runs.{j}", run, ("train",))
@@ -99,6 +109,12 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
                 if t not in GRASP_TYPES:
                     raise ConfigError(f"{where}.package.by_grasp_type.{t}: not a grasp type of {GRASP_TYPES}")
                 ref(f"package.by_grasp_type.{t}", source, ("train", "select"))
+        elif step.kind == "grasp_states":
+            source = fill(s.grasp_states.policy, cfg, out)
+            if not source.startswith("latest:") and not repo_path(source).exists():
+                raise ConfigError(f"{where} ({s.name}).grasp_states.policy: {source} does not exist; a place recipe "
+                                  f"starts from experiment.grasp_skill={exp.grasp_skill}: run experiment=grasp_and_lift "
+                                  "with the same out= first, or name a skill (experiment.grasp_skill=skills/grasp_and_lift)")
         elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
             ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
         steps.append(step)
@@ -110,6 +126,15 @@ def fill(value: str, cfg, out: Path) -> str:
     return value.replace("{grasp_skill}", grasp_skill).replace("{out}", str(out))
 
 
+def demo_overrides(cfg, overrides: list[str], folder: Path) -> list[str]:
+    """The recorder's config: the step's overrides, its folder, and the experiment's cap on demos.n."""
+    line = [*overrides, "demos.operator=scripted", f"demos.out={folder}"]
+    if cfg.experiment.max_demos is not None:
+        n = load_config(line).demos.n
+        line.append(f"demos.n={min(n, cfg.experiment.max_demos)}")
+    return line
+
+
 def run_experiment(cfg, command_line: list[str], *, stop_after: tuple[str, int] | None = None) -> dict:
     """Run (or resume) the experiment of ``cfg`` into ``cfg.out``. ``stop_after=(step, n)``
     stops that training step after ``n`` updates, as a kill would (tests)."""
@@ -117,20 +142,21 @@ def run_experiment(cfg, command_line: list[str], *, stop_after: tuple[str, int] 
         raise ConfigError(f"experiment={cfg.experiment.name}: give out=<folder> for its runs and skill")
     out = repo_path(cfg.out)
     steps = plan(cfg, command_line, out)
-    state_path = out / STATE
+    state_path = out / state_name(cfg.experiment.name)
     recipe = {"experiment": OmegaConf.to_container(cfg.experiment, resolve=True), "overrides": step_overrides(command_line),
               "seed": cfg.seed}
     if state_path.is_file():
         state = json.loads(state_path.read_text())
         if not cfg.resume:
-            raise ConfigError(f"out={cfg.out} holds an experiment ({STATE}); pass resume=true to continue it, "
-                              "or choose another out=")
+            raise ConfigError(f"out={cfg.out} holds experiment {cfg.experiment.name} ({state_path.name}); pass "
+                              "resume=true to continue it, or choose another out=")
         if state["recipe"] != recipe:
             raise ConfigError(f"resume=true: {state_path} was started with another recipe or command line; "
                               f"it had {state['recipe']['overrides']} and seed {state['recipe']['seed']}")
-    elif out.exists() and any(out.iterdir()):
-        raise ConfigError(f"out={cfg.out} is not empty and holds no {STATE}; choose another out=")
     else:
+        taken = [p.name for p in (*(out / s.name for s in steps), out / cfg.experiment.skill) if p.exists()]
+        if taken:
+            raise ConfigError(f"out={cfg.out} already holds {taken} and no {state_path.name}; choose another out=")
         state = {"recipe": recipe, "done": {}}
     out.mkdir(parents=True, exist_ok=True)
     for step in steps:
@@ -183,6 +209,14 @@ def _select(cfg, step: Step, out: Path, done: dict, stop_after):
     best = ranking.iloc[0]
     print(f"  chose {best['checkpoint']} (mean {best['mean']:.3f} on seeds {e.select_first_seed}+)")
     return {"run": str(run), "weights": str(best["checkpoint"]), "mean": float(best["mean"])}
+
+
+def _demos(cfg, step: Step, out: Path, done: dict, stop_after):
+    from vdemo.collectors.recorder import record
+
+    stats = record(load_config(step.overrides))  # a killed recording is appended to, not restarted
+    print(f"  {stats.summary()}")
+    return {"demos": str(out / step.name)}
 
 
 def _grasp_states(cfg, step: Step, out: Path, done: dict, stop_after):
@@ -240,5 +274,5 @@ def _evaluate(cfg, step: Step, out: Path, done: dict, stop_after):
     return {"evaluation": str(path), **{kind: r["mean"] for kind, r in report.items()}}
 
 
-RUNNERS = {"train": _train, "select": _select, "grasp_states": _grasp_states, "package": _package,
-           "evaluate": _evaluate}
+RUNNERS = {"train": _train, "select": _select, "demos": _demos, "grasp_states": _grasp_states,
+           "package": _package, "evaluate": _evaluate}
