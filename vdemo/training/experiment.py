@@ -29,6 +29,7 @@ from vdemo.experiment_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
 
+
 def state_name(experiment: str) -> str:
     """The file in the output folder that records an experiment's finished steps; several
     experiments may share a folder (place starts from the grasp skill made beside it)."""
@@ -74,7 +75,7 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
         step = Step(s.name, kinds[0], s)
         before = {x.name: x.kind for x in steps}
 
-        def ref(key: str, value, allowed: tuple[str, ...]):
+        def ref(key: str, value, allowed: tuple[str, ...], where=where, before=before):
             if value not in before or before[value] not in allowed:
                 raise ConfigError(f"{where}.{key}={value!r}: name an earlier step of kind {' or '.join(allowed)}")
 

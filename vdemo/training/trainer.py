@@ -113,46 +113,47 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
                 cfg, agent.actor, frames_per_batch=fpb, total_frames=total - state["phase_frames"],
                 grasp_states=grasp_states, object_height=lessons[lesson].object_height if lessons else None,
                 seed=collector_seed(cfg.seed, state["update"]))
-            t_collect = time.perf_counter()
-            for batch in collector:
-                collect_s = time.perf_counter() - t_collect
-                t_update = time.perf_counter()
-                row = update(agent, losses, demos, n_demo, cfg, phase, batch, state["phase_frames"] / total)
-                sync_weights(collector)
-                update_s = time.perf_counter() - t_update
-
-                done = batch["next", "done"].squeeze(-1)
-                outcomes.extend(batch["next", "success"].squeeze(-1)[done].tolist())
-                frames = batch.numel()
-                state["phase_frames"] += frames
-                state["update"] += 1
-                rows.append(dict(
-                    update=state["update"], phase=phase.name, phase_index=phase_index,
-                    frames=state["phase_frames"], wall_time=time.perf_counter() - t_start,
-                    success_recent=float(np.mean(outcomes)) if outcomes else float("nan"),
-                    **row, lesson=state["lesson"],
-                    collect_fps=frames / max(collect_s, 1e-9), update_fps=frames / max(update_s, 1e-9),
-                ))
-                if lessons and state["lesson"] + 1 < len(lessons):
-                    current = lessons[state["lesson"]]
-                    if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
-                        state["lesson"] += 1
-                        outcomes.clear()
-                bar.update(frames)
-                bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
-                if state["update"] % cfg.logger.checkpoint_every == 0:
-                    write_metrics(rows, run_dir)
-                    save(CHECKPOINT, resumable=True)
-                if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
-                    save(f"{SNAPSHOT}{state['update']:05d}.pt")
-                if stop_after is not None and state["update"] >= stop_after:
-                    collector.shutdown()
-                    bar.close()
-                    return {"final": None, "updates": state["update"], "rows": rows, "registered": False}
-                if state["lesson"] != lesson:
-                    break  # the next batch comes from worlds of the new lesson
+            try:  # the workers end with the phase, a lesson, a stop or an error
                 t_collect = time.perf_counter()
-            collector.shutdown()
+                for batch in collector:
+                    collect_s = time.perf_counter() - t_collect
+                    t_update = time.perf_counter()
+                    row = update(agent, losses, demos, n_demo, cfg, phase, batch, state["phase_frames"] / total)
+                    sync_weights(collector)
+                    update_s = time.perf_counter() - t_update
+
+                    done = batch["next", "done"].squeeze(-1)
+                    outcomes.extend(batch["next", "success"].squeeze(-1)[done].tolist())
+                    frames = batch.numel()
+                    state["phase_frames"] += frames
+                    state["update"] += 1
+                    rows.append(dict(
+                        update=state["update"], phase=phase.name, phase_index=phase_index,
+                        frames=state["phase_frames"], wall_time=time.perf_counter() - t_start,
+                        success_recent=float(np.mean(outcomes)) if outcomes else float("nan"),
+                        **row, lesson=state["lesson"],
+                        collect_fps=frames / max(collect_s, 1e-9), update_fps=frames / max(update_s, 1e-9),
+                    ))
+                    if lessons and state["lesson"] + 1 < len(lessons):
+                        current = lessons[state["lesson"]]
+                        if len(outcomes) >= current.min_episodes and np.mean(outcomes) >= current.success_threshold:
+                            state["lesson"] += 1
+                            outcomes.clear()
+                    bar.update(frames)
+                    bar.set_postfix(success=f"{rows[-1]['success_recent']:.2f}", reward=f"{rows[-1]['episode_reward']:.2f}")
+                    if state["update"] % cfg.logger.checkpoint_every == 0:
+                        write_metrics(rows, run_dir)
+                        save(CHECKPOINT, resumable=True)
+                    if cfg.logger.snapshot_every and state["update"] % cfg.logger.snapshot_every == 0:
+                        save(f"{SNAPSHOT}{state['update']:05d}.pt")
+                    if stop_after is not None and state["update"] >= stop_after:
+                        bar.close()
+                        return {"final": None, "updates": state["update"], "rows": rows, "registered": False}
+                    if state["lesson"] != lesson:
+                        break  # the next batch comes from worlds of the new lesson
+                    t_collect = time.perf_counter()
+            finally:
+                collector.shutdown()
         bar.close()
         save(f"phase{phase_index}_{phase.name}.pt")
         state.update(phase=phase_index + 1, phase_frames=0)
