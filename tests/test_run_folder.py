@@ -39,7 +39,7 @@ def test_resume_at_a_phase_boundary_finishes_every_phase(tmp_path):
 def test_resume_of_a_changed_run_names_the_keys(tmp_path):
     train(load_config(TINY), tmp_path, stop_after=1)
     with pytest.raises(ConfigError, match=r"algo\.ppo\.hidden.*preset\.phase_frames"):
-        train(load_config([*TINY, "resume=true", "algo.ppo.hidden=[16,16]", "preset.phase_frames=1024"]), tmp_path)
+        train(load_config([*TINY, "resume=true", "algo.ppo.hidden=[16,16]", "preset.phase_frames=256"]), tmp_path)
     # what is shown and kept may change
     result = train(load_config([*TINY, "resume=true", "logger.snapshot_every=3"]), tmp_path)
     assert result["updates"] == 6

@@ -176,3 +176,18 @@ def test_init_from_a_skill_of_other_sizes_is_refused(tmp_path):
     cfg = load_config(["task=grasp", "stage=embodiment", *TINY])
     with pytest.raises(ConfigError, match=r"algo.ppo.hidden=\[32, 32\]"):
         train(cfg, tmp_path)
+
+
+@pytest.mark.slow
+def test_a_phase_that_is_not_whole_batches_ends_with_a_whole_batch_quietly(tmp_path):
+    import warnings
+
+    with pytest.raises(ConfigError, match="preset.max_phase_frames=512"):
+        load_config(["task=grasp", *TINY, "preset.phase_frames=600"])
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY, "preset.phase_frames=600", "preset.max_phase_frames=null"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        train(cfg, tmp_path, stop_after=3)
+    assert not [w for w in caught if "divisible" in str(w.message)]
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    assert list(df["frames"]) == [256, 512, 768]  # 600 frames: three 256-frame batches, as TorchRL collects them

@@ -466,6 +466,10 @@ def validate(cfg: DictConfig) -> None:
     for key in ("preset.phase_frames", "preset.max_phase_frames"):
         if OmegaConf.select(cfg, key) is not None:
             _range(cfg, key, 1, None)
+    p = cfg.preset
+    if p.phase_frames is not None and p.max_phase_frames is not None and p.phase_frames > p.max_phase_frames:
+        raise ConfigError(f"preset.phase_frames={p.phase_frames} is above preset.max_phase_frames={p.max_phase_frames}, "
+                          "which would cap it; raise that too (or set it to null)")
     _phases(cfg)
     _above(cfg, "algo.ppo.gamma", 0.0, 1.0)
     _above(cfg, "algo.ppo.lmbda", 0.0, 1.0)

@@ -8,7 +8,7 @@ preset:
   name: default
   phase_frames: 1000000
 collector:
-  num_envs: 32
+  num_envs: 16            # 8 in each worker; 32 learned less per frame (docs/results.md, Training speed)
   workers: 2
   frames_per_batch: 16000
 algo:

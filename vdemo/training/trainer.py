@@ -109,8 +109,9 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         # the phase's last update may have been logged before a kill closed it: nothing remains
         while state["phase_frames"] < total:
             lesson = state["lesson"]
+            batches = -(-(total - state["phase_frames"]) // fpb)  # the last batch is whole, as before
             collector = make_collector(
-                cfg, agent.actor, frames_per_batch=fpb, total_frames=total - state["phase_frames"],
+                cfg, agent.actor, frames_per_batch=fpb, total_frames=batches * fpb,
                 grasp_states=grasp_states, object_height=lessons[lesson].object_height if lessons else None,
                 seed=collector_seed(cfg.seed, state["update"]))
             try:  # the workers end with the phase, a lesson, a stop or an error
