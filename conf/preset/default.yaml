@@ -1,6 +1,7 @@
 # @package _global_
-# Finishes a stage on a 2-core machine in about an hour: 1 M frames per phase at the
-# ~1,400 frames/s (collection + update) measured there, 16k-frame buffers. With 20x fewer
+# Finishes a stage on a 2-core machine in under an hour: 1 M frames per phase at the
+# ~2,700 frames/s (collection in 2 worker processes + a bfloat16 update) measured there
+# (scripts/bench_train.py), 16k-frame buffers. With 20x fewer
 # frames than the paper, behavioural cloning gets the policy's full learning rate
 # (bc.strength 1.0 instead of 0.125) and the Gaussian starts at std e^-1, so the demos can
 # shape the policy within the budget; preset=paper keeps the paper's values.
