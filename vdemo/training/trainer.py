@@ -23,7 +23,7 @@ from tqdm import tqdm
 from vdemo import storage
 from vdemo.collectors.demos import DemoDataset, demo_buffer
 from vdemo.config import repo_path, stage_plan
-from vdemo.envs.make import make_dm_env
+from vdemo.envs.make import TASKS
 from vdemo.objectives.action_scaling import env_to_policy, move_affine
 from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
 from vdemo.objectives.models import MOVE
@@ -64,7 +64,7 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
 def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after, register) -> dict:
     torch.manual_seed(cfg.seed)
     c, algo = cfg.collector, cfg.algo
-    layout = make_dm_env(cfg, grasp_states=grasp_states).task.layout
+    layout = TASKS[cfg.task.name].layout  # the envs themselves live in the collector
     demos, n_demo = load_demos(cfg, layout)
     agent = Agent(layout.size, algo)
     losses = make_losses(agent.actor, agent.critic, agent.discriminator, algo)
