@@ -166,3 +166,32 @@ def test_the_main_job_prints_no_library_warnings(tmp_path):
     console = out.stdout + out.stderr
     assert "done: 6 updates" in out.stdout
     assert not any(s in console for s in ("Warning", "GLFWError", "[torchrl][INFO]")), console[-2000:]
+
+
+def test_summarize_runs_tabulates_a_sweep_per_point_and_names_a_failed_job(tmp_path):
+    import pandas as pd
+    import yaml
+
+    def job(i, overrides, metrics=True):
+        run = tmp_path / str(i)
+        (run / ".hydra").mkdir(parents=True)
+        (run / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(overrides))
+        (run / "train.log").write_text("log\n")
+        if metrics:
+            success = 0.5 + 0.1 * i
+            pd.DataFrame({"phase_index": [0, 0], "frames": [100, 200], "wall_time": [1.0, 2.0],
+                          "success_recent": [0.1, success], "episode_reward": [0.2, 0.3]}).to_csv(run / "metrics.csv")
+    for i, (seed, strength) in enumerate([(0, 0.01), (1, 0.01), (0, 0.025), (1, 0.025)]):
+        job(i, [f"seed={seed}", f"algo.gail.strength={strength}"])
+    job(4, ["seed=2", "algo.gail.strength=0.025"], metrics=False)
+    out = run("scripts/summarize_runs.py", str(tmp_path))
+    assert out.returncode != 0 and "1 of 5 runs have no metrics" in out.stderr
+    assert f"no metrics: {tmp_path / '4'} (logs: {tmp_path / '4' / 'train.log'})" in out.stdout
+    summary = pd.read_csv(tmp_path / "summary.csv")
+    assert list(summary["point"]) == ["algo.gail.strength=0.01", "algo.gail.strength=0.025"]
+    assert list(summary["runs"]) == [2, 2] and summary["success_mean"].round(3).tolist() == [0.55, 0.75]
+    assert (summary["success_ci95"] > 0).all()  # two seeds: a t-interval
+    assert "| algo.gail.strength=0.025 | 2 (0 1) | 0.750 ±" in (tmp_path / "summary.md").read_text()
+    assert (tmp_path / "summary.png").stat().st_size > 0 and len(pd.read_csv(tmp_path / "runs.csv")) == 5
+    bad = run("scripts/summarize_runs.py", str(tmp_path / "nothing"))
+    assert bad.returncode != 0 and bad.stderr.startswith("error: ") and "no such folder" in bad.stderr
