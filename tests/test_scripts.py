@@ -195,3 +195,19 @@ def test_summarize_runs_tabulates_a_sweep_per_point_and_names_a_failed_job(tmp_p
     assert (tmp_path / "summary.png").stat().st_size > 0 and len(pd.read_csv(tmp_path / "runs.csv")) == 5
     bad = run("scripts/summarize_runs.py", str(tmp_path / "nothing"))
     assert bad.returncode != 0 and bad.stderr.startswith("error: ") and "no such folder" in bad.stderr
+
+
+def test_a_tiny_sweep_through_the_local_submitit_launcher_finishes_and_is_summarised(tmp_path):
+    import os
+
+    env = {**os.environ, "VDEMO_REGISTRY": str(tmp_path / "registry")}
+    sweep = tmp_path / "sweep"
+    out = subprocess.run([sys.executable, "scripts/train.py", "-m", "hydra/launcher=local", "task=grasp",
+                          "stage=fixed_height", "preset=tiny", "logger.progress=false", "seed=0,1",
+                          f"hydra.sweep.dir={sweep}"], cwd=ROOT, capture_output=True, text=True, timeout=300, env=env)
+    assert out.returncode == 0, out.stderr
+    assert (sweep / "0" / "final.pt").is_file() and (sweep / "1" / "final.pt").is_file()
+    assert (sweep / ".submitit").is_dir()  # the jobs went through submitit
+    summary = run("scripts/summarize_runs.py", str(sweep))
+    assert summary.returncode == 0, summary.stderr
+    assert "| task=grasp stage=fixed_height preset=tiny logger.progress=false | 2 (0 1) |" in summary.stdout
