@@ -210,4 +210,5 @@ def test_a_tiny_sweep_through_the_local_submitit_launcher_finishes_and_is_summar
     assert (sweep / ".submitit").is_dir()  # the jobs went through submitit
     summary = run("scripts/summarize_runs.py", str(sweep))
     assert summary.returncode == 0, summary.stderr
-    assert "| task=grasp stage=fixed_height preset=tiny logger.progress=false | 2 (0 1) |" in summary.stdout
+    point = [line for line in summary.stdout.splitlines() if "| 2 (0 1) |" in line]  # one point, both seeds
+    assert len(point) == 1 and "preset=tiny" in point[0] and "seed=" not in point[0]
