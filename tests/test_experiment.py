@@ -38,11 +38,11 @@ def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
 
 
 @pytest.mark.parametrize("change, message", [
-    ({"steps": [{"name": "a", "train": ["task=grasp"], "init_from": "b"}]}, r"steps.0.init_from='b'"),
-    ({"steps": [{"name": "a", "train": ["task.max_stepz=3"]}]}, r"steps.0 \(a\).train: .*max_stepz"),
-    ({"steps": [{"name": "a"}]}, "give exactly one of"),
-    ({"steps": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
-    ({"steps": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
+    ({"recipe": [{"name": "a", "train": ["task=grasp"], "init_from": "b"}]}, r"recipe.0.init_from='b'"),
+    ({"recipe": [{"name": "a", "train": ["task.max_stepz=3"]}]}, r"recipe.0 \(a\).train: .*max_stepz"),
+    ({"recipe": [{"name": "a"}]}, "give exactly one of"),
+    ({"recipe": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
+    ({"recipe": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
     ({"skill": "no_such_skill"}, "experiment.skill=no_such_skill"),
 ])
 def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):

@@ -53,7 +53,7 @@ class ExperimentConfig:
     name: str | None = None  # None: scripts/train.py trains one stage
     skill: str | None = None  # the skill folder under out/ (its spec is copied from skills/<skill>)
     grasp_skill: str = "{out}/grasp_and_lift"  # what {grasp_skill} stands for
-    steps: list[ExperimentStepConfig] = field(default_factory=list)
+    recipe: list[ExperimentStepConfig] = field(default_factory=list)  # the steps, in order
     # the ranking of snapshots (on seeds the report does not use) and the final report
     select_episodes: int = 200
     select_seeds: int = 2

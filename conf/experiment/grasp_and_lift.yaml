@@ -12,7 +12,7 @@ defaults:
 
 name: grasp_and_lift
 skill: grasp_and_lift
-steps:
+recipe:
   - name: fixed_height
     train: [task=grasp, stage=fixed_height, preset.phase_frames=null,
             "stage.phases=[{name:ppo_gail_bc,frames:1000000,lr:2.5e-4,gail:true,bc:true},{name:ppo_gail_1,frames:1000000,lr:5.0e-5,gail:true,bc:false}]"]

@@ -15,7 +15,7 @@ defaults:
 
 name: place
 skill: place
-steps:
+recipe:
   - name: place_starts
     grasp_states: {policy: "{grasp_skill}", n: 500, seed: 0}
   - name: place_demos200

@@ -43,7 +43,7 @@ OWN_KEYS = ("experiment", "out", "resume", "overwrite", "hydra")
 class Step:
     name: str
     kind: str
-    spec: object  # the step's entry of experiment.steps
+    spec: object  # the step's entry of experiment.recipe
     overrides: list[str] | None = None  # train: the run's config, as composed
 
 
@@ -56,8 +56,8 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
     """The experiment's steps, validated, with each training step's overrides; fails naming the
     step and key before any work."""
     exp = cfg.experiment
-    if not exp.steps:
-        raise ConfigError(f"experiment={exp.name}: experiment.steps is empty")
+    if not exp.recipe:
+        raise ConfigError(f"experiment={exp.name}: experiment.recipe is empty")
     if exp.skill is None or not (repo_path("skills") / exp.skill / SPEC).is_file():
         raise ConfigError(f"experiment.skill={exp.skill}: no skills/{exp.skill}/{SPEC} to copy the spec from")
     for t in exp.select_grasp_types:
@@ -65,8 +65,8 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             raise ConfigError(f"experiment.select_grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
     inherited = step_overrides(command_line)
     steps: list[Step] = []
-    for i, s in enumerate(exp.steps):
-        where = f"experiment.steps.{i}"
+    for i, s in enumerate(exp.recipe):
+        where = f"experiment.recipe.{i}"
         kinds = [k for k in STEP_KINDS if s.get(k) is not None]
         if len(kinds) != 1:
             raise ConfigError(f"{where} ({s.name or 'unnamed'}): give exactly one of {', '.join(STEP_KINDS)}; got {kinds}")
