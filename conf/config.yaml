@@ -7,7 +7,7 @@ defaults:
   - algo: ppo_gail_bc
   - collector: default
   - logger: csv
-  - experiment: null   # experiment=<name>: a skill's whole recipe (conf/experiment/)
+  - recipe: null   # recipe=<name>: a skill's whole recipe (conf/recipe/)
   - preset: default
   - _self_
 

@@ -6,9 +6,9 @@ starts episodes from successful grasps of the latest trained grasp policy.
 ``hydra.run.dir=<run> resume=true`` continues a killed run; a folder that holds a run is
 refused unless ``resume=true`` or ``overwrite=true``.
 
-``experiment=<name> out=<folder>`` runs a skill's whole recipe instead (conf/experiment/:
+``recipe=<name> out=<folder>`` runs a skill's whole recipe instead (conf/recipe/:
 every stage and phase, snapshot selection, packaging, evaluation), resumable with
-``resume=true`` (vdemo/training/experiment.py).
+``resume=true`` (vdemo/training/recipe.py).
 """
 
 import logging
@@ -29,11 +29,11 @@ def main(cfg: DictConfig) -> None:
     logging.getLogger("torchrl").setLevel(logging.WARNING)  # its storage set-up notes are not the job's progress
     with user_errors():
         validate(cfg)
-        if cfg.experiment.name is not None:
-            from vdemo.training.experiment import run_experiment
+        if cfg.recipe.name is not None:
+            from vdemo.training.recipe import run_recipe
 
-            result = run_experiment(cfg, list(HydraConfig.get().overrides.task))
-            print(f"experiment {cfg.experiment.name}: {len(result['done'])} steps done in {result['out']}")
+            result = run_recipe(cfg, list(HydraConfig.get().overrides.task))
+            print(f"recipe {cfg.recipe.name}: {len(result['done'])} steps done in {result['out']}")
             return
         result = train(cfg, Path(HydraConfig.get().runtime.output_dir))
     last = result["rows"][-1] if result["rows"] else {}

@@ -8,7 +8,7 @@ from conftest import ROOT
 
 # lowest first; a module may import its own package and any lower layer
 LAYERS = [
-    {"vdemo.storage", "vdemo.geometry", "vdemo.experiment_config"},
+    {"vdemo.storage", "vdemo.geometry", "vdemo.recipe_config"},
     {"vdemo.config"},
     {"vdemo.robot_config", "vdemo.object_config"},
     {"vdemo.deploy_config", "vdemo.cli", "vdemo.robots", "vdemo.planning"},

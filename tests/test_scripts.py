@@ -49,9 +49,9 @@ def test_bench_train_profiles_a_run_with_worker_processes():
     assert "Warning" not in out.stderr, out.stderr  # TorchRL's collector and buffer notes stay quiet
 
 
-def test_train_runs_an_experiment_only_into_a_named_folder(tmp_path):
-    out = run("scripts/train.py", "experiment=grasp_and_lift", "preset=tiny", f"hydra.run.dir={tmp_path}")
-    assert out.returncode != 0 and "error: experiment=grasp_and_lift: give out=<folder>" in out.stderr
+def test_train_runs_a_recipe_only_into_a_named_folder(tmp_path):
+    out = run("scripts/train.py", "recipe=grasp_and_lift", "preset=tiny", f"hydra.run.dir={tmp_path}")
+    assert out.returncode != 0 and "error: recipe=grasp_and_lift: give out=<folder>" in out.stderr
 
 
 def test_train_rejects_a_misspelt_key(tmp_path):

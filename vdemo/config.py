@@ -13,7 +13,7 @@ from pathlib import Path
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from vdemo.experiment_config import ExperimentConfig
+from vdemo.recipe_config import RecipeConfig
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place")
@@ -245,7 +245,7 @@ class LoggerConfig:
 class PresetConfig:
     name: str = "default"
     phase_frames: int | None = None  # frames of every phase; None: each phase's own frames
-    max_phase_frames: int | None = None  # upper bound on every phase, an experiment's recipe included (tiny)
+    max_phase_frames: int | None = None  # upper bound on every phase, a recipe's included (tiny)
 
 
 @dataclass
@@ -295,8 +295,8 @@ class VdemoConfig:
     init_from: str | None = None  # overrides stage.init_from
     seed: int = 0
     num_envs: int = 1
-    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)  # a whole recipe (experiment=<name>)
-    out: str | None = None  # an experiment's folder
+    recipe: RecipeConfig = field(default_factory=RecipeConfig)  # a skill's whole recipe (recipe=<name>)
+    out: str | None = None  # a recipe's output folder
 
 
 def register_configs() -> None:
@@ -309,7 +309,7 @@ def register_configs() -> None:
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     cs.store(group="preset", name="preset_schema", node=PresetConfig)
-    cs.store(group="experiment", name="experiment_schema", node=ExperimentConfig)
+    cs.store(group="recipe", name="recipe_schema", node=RecipeConfig)
 
 
 def compose(config_name: str, overrides: list[str] | None = None) -> DictConfig:

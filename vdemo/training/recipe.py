@@ -1,15 +1,15 @@
-"""Run an experiment: a packaged skill's whole recipe (``conf/experiment/*.yaml``) into one
+"""Run a recipe: a packaged skill's whole training (``conf/recipe/*.yaml``) into one
 folder, unattended.
 
-    python scripts/train.py experiment=grasp_and_lift seed=1 out=runs/exp_seed1
-    python scripts/train.py experiment=grasp_and_lift seed=1 out=runs/exp_seed1 resume=true
+    python scripts/train.py recipe=grasp_and_lift seed=1 out=runs/seed1
+    python scripts/train.py recipe=grasp_and_lift seed=1 out=runs/seed1 resume=true
 
 Every step is checked (names, references, each training step's composed config) before the
-first one runs. ``<experiment>.experiment.json`` in the folder records each finished step and what it
-made, rewritten atomically after every step: a resumed experiment skips finished steps, and
+first one runs. ``<recipe>.recipe.json`` in the folder records each finished step and what it
+made, rewritten atomically after every step: a resumed recipe skips finished steps, and
 a killed training step goes on from its checkpoint and a killed recording appends to its
 episodes, losing nothing. A killed ``select``, ``grasp_states``, ``package`` or ``evaluate``
-step runs again from its start (they keep no partial state). Training runs are not registered as ``latest``: an experiment leaves the
+step runs again from its start (they keep no partial state). Training runs are not registered as ``latest``: a recipe leaves the
 user's registry alone. Why by hand: Hydra runs one job per config; a chain whose steps feed
 each other (weights, a chosen snapshot, grasp states, a skill folder) is not a sweep.
 """
@@ -25,25 +25,25 @@ from omegaconf import OmegaConf
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, ConfigError, load_config, repo_path
-from vdemo.experiment_config import STEP_KINDS
+from vdemo.recipe_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
 
 
-def state_name(experiment: str) -> str:
-    """The file in the output folder that records an experiment's finished steps; several
-    experiments may share a folder (place starts from the grasp skill made beside it)."""
-    return f"{experiment}.experiment.json"
+def state_name(recipe: str) -> str:
+    """The file in the output folder that records a recipe's finished steps; several recipes
+    may share a folder (place starts from the grasp skill made beside it)."""
+    return f"{recipe}.recipe.json"
 
-# keys of the command line that belong to the experiment, not to its steps' configs
-OWN_KEYS = ("experiment", "out", "resume", "overwrite", "hydra")
+# keys of the command line that belong to the recipe run, not to its steps' configs
+OWN_KEYS = ("recipe", "out", "resume", "overwrite", "hydra")
 
 
 @dataclass
 class Step:
     name: str
     kind: str
-    spec: object  # the step's entry of experiment.recipe
+    spec: object  # the step's entry of recipe.chain
     overrides: list[str] | None = None  # train: the run's config, as composed
 
 
@@ -53,20 +53,20 @@ def step_overrides(command_line: list[str]) -> list[str]:
 
 
 def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
-    """The experiment's steps, validated, with each training step's overrides; fails naming the
+    """The recipe's steps, validated, with each training step's overrides; fails naming the
     step and key before any work."""
-    exp = cfg.experiment
-    if not exp.recipe:
-        raise ConfigError(f"experiment={exp.name}: experiment.recipe is empty")
+    exp = cfg.recipe
+    if not exp.chain:
+        raise ConfigError(f"recipe={exp.name}: recipe.chain is empty")
     if exp.skill is None or not (repo_path("skills") / exp.skill / SPEC).is_file():
-        raise ConfigError(f"experiment.skill={exp.skill}: no skills/{exp.skill}/{SPEC} to copy the spec from")
+        raise ConfigError(f"recipe.skill={exp.skill}: no skills/{exp.skill}/{SPEC} to copy the spec from")
     for t in exp.select_grasp_types:
         if t not in GRASP_TYPES:
-            raise ConfigError(f"experiment.select_grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
+            raise ConfigError(f"recipe.select_grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
     inherited = step_overrides(command_line)
     steps: list[Step] = []
-    for i, s in enumerate(exp.recipe):
-        where = f"experiment.recipe.{i}"
+    for i, s in enumerate(exp.chain):
+        where = f"recipe.chain.{i}"
         kinds = [k for k in STEP_KINDS if s.get(k) is not None]
         if len(kinds) != 1:
             raise ConfigError(f"{where} ({s.name or 'unnamed'}): give exactly one of {', '.join(STEP_KINDS)}; got {kinds}")
@@ -114,8 +114,8 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             source = fill(s.grasp_states.policy, cfg, out)
             if not source.startswith("latest:") and not repo_path(source).exists():
                 raise ConfigError(f"{where} ({s.name}).grasp_states.policy: {source} does not exist; a place recipe "
-                                  f"starts from experiment.grasp_skill={exp.grasp_skill}: run experiment=grasp_and_lift "
-                                  "with the same out= first, or name a skill (experiment.grasp_skill=skills/grasp_and_lift)")
+                                  f"starts from recipe.grasp_skill={exp.grasp_skill}: run recipe=grasp_and_lift "
+                                  "with the same out= first, or name a skill (recipe.grasp_skill=skills/grasp_and_lift)")
         elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
             ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
         steps.append(step)
@@ -123,39 +123,39 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
 
 
 def fill(value: str, cfg, out: Path) -> str:
-    grasp_skill = cfg.experiment.grasp_skill.replace("{out}", str(out))
+    grasp_skill = cfg.recipe.grasp_skill.replace("{out}", str(out))
     return value.replace("{grasp_skill}", grasp_skill).replace("{out}", str(out))
 
 
 def demo_overrides(cfg, overrides: list[str], folder: Path) -> list[str]:
-    """The recorder's config: the step's overrides, its folder, and the experiment's cap on demos.n."""
+    """The recorder's config: the step's overrides, its folder, and the recipe's cap on demos.n."""
     line = [*overrides, "demos.operator=scripted", f"demos.out={folder}"]
-    if cfg.experiment.max_demos is not None:
+    if cfg.recipe.max_demos is not None:
         n = load_config(line).demos.n
-        line.append(f"demos.n={min(n, cfg.experiment.max_demos)}")
+        line.append(f"demos.n={min(n, cfg.recipe.max_demos)}")
     return line
 
 
-def run_experiment(cfg, command_line: list[str], *, stop_after: tuple[str, int] | None = None) -> dict:
-    """Run (or resume) the experiment of ``cfg`` into ``cfg.out``. ``stop_after=(step, n)``
+def run_recipe(cfg, command_line: list[str], *, stop_after: tuple[str, int] | None = None) -> dict:
+    """Run (or resume) the recipe of ``cfg`` into ``cfg.out``. ``stop_after=(step, n)``
     stops that training step after ``n`` updates, as a kill would (tests)."""
     if cfg.out is None:
-        raise ConfigError(f"experiment={cfg.experiment.name}: give out=<folder> for its runs and skill")
+        raise ConfigError(f"recipe={cfg.recipe.name}: give out=<folder> for its runs and skill")
     out = repo_path(cfg.out)
     steps = plan(cfg, command_line, out)
-    state_path = out / state_name(cfg.experiment.name)
-    recipe = {"experiment": OmegaConf.to_container(cfg.experiment, resolve=True), "overrides": step_overrides(command_line),
+    state_path = out / state_name(cfg.recipe.name)
+    recipe = {"recipe": OmegaConf.to_container(cfg.recipe, resolve=True), "overrides": step_overrides(command_line),
               "seed": cfg.seed}
     if state_path.is_file():
         state = json.loads(state_path.read_text())
         if not cfg.resume:
-            raise ConfigError(f"out={cfg.out} holds experiment {cfg.experiment.name} ({state_path.name}); pass "
+            raise ConfigError(f"out={cfg.out} holds recipe {cfg.recipe.name} ({state_path.name}); pass "
                               "resume=true to continue it, or choose another out=")
         if state["recipe"] != recipe:
             raise ConfigError(f"resume=true: {state_path} was started with another recipe or command line; "
                               f"it had {state['recipe']['overrides']} and seed {state['recipe']['seed']}")
     else:
-        taken = [p.name for p in (*(out / s.name for s in steps), out / cfg.experiment.skill) if p.exists()]
+        taken = [p.name for p in (*(out / s.name for s in steps), out / cfg.recipe.skill) if p.exists()]
         if taken:
             raise ConfigError(f"out={cfg.out} already holds {taken} and no {state_path.name}; choose another out=")
         state = {"recipe": recipe, "done": {}}
@@ -163,7 +163,7 @@ def run_experiment(cfg, command_line: list[str], *, stop_after: tuple[str, int] 
     for step in steps:
         if step.name in state["done"]:
             continue
-        print(f"experiment {cfg.experiment.name}: step {step.name} ({step.kind})")
+        print(f"recipe {cfg.recipe.name}: step {step.name} ({step.kind})")
         made = RUNNERS[step.kind](cfg, step, out, state["done"], stop_after)
         if made is None:  # stopped (stop_after)
             return {"out": str(out), "done": list(state["done"]), "stopped": step.name}
@@ -193,14 +193,14 @@ def _train(cfg, step: Step, out: Path, done: dict, stop_after):
         return None
     if result["problem"] is not None:
         raise ConfigError(f"step {step.name}: the run in {run_dir} is degenerate ({result['problem']}); "
-                          "the experiment stops before a later step builds on it")
+                          "the recipe stops before a later step builds on it")
     return {"run": str(run_dir), "weights": result["final"], "updates": result["updates"]}
 
 
 def _select(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.training.evaluate import rank_checkpoints
 
-    e = cfg.experiment
+    e = cfg.recipe
     run = Path(done[step.spec.select]["run"])
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + [run / FINAL]
     ranking = rank_checkpoints(paths, e.select_episodes, e.select_seeds, e.select_first_seed, tuple(e.select_grasp_types))
@@ -225,7 +225,7 @@ def _grasp_states(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.training.place_starts import collect_policy_grasp_states, load_grasp_policy
 
     g = step.spec.grasp_states
-    n = min(g.n, cfg.experiment.max_grasp_states or g.n)
+    n = min(g.n, cfg.recipe.max_grasp_states or g.n)
     source = fill(g.policy, cfg, out)
     policy, _ = load_grasp_policy(source)
     world = load_config(["task=grasp", "stage=random_height", f"seed={g.seed}"])
@@ -240,9 +240,9 @@ def _package(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.skills.package import package_run
 
     p = step.spec.package
-    skill_dir = out / cfg.experiment.skill
+    skill_dir = out / cfg.recipe.skill
     if not (skill_dir / SPEC).is_file():  # the skill's symbolic spec, without the packaged skill's weights
-        spec = yaml.safe_load((repo_path("skills") / cfg.experiment.skill / SPEC).read_text())
+        spec = yaml.safe_load((repo_path("skills") / cfg.recipe.skill / SPEC).read_text())
         spec["implementation"] = {k: v for k, v in spec["implementation"].items() if k not in ("by_grasp_type", "artifacts")}
         spec["implementation"]["trained"] = False
         skill_dir.mkdir(parents=True, exist_ok=True)
@@ -262,7 +262,7 @@ def _evaluate(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.skills.policy import load_skill_policy
     from vdemo.training.evaluate import evaluate, evaluation_config
 
-    e = cfg.experiment
+    e = cfg.recipe
     skill_dir = out / e.skill
     policy, skill_cfg = load_skill_policy(skill_dir)
     starts = step.spec.evaluate.grasp_states

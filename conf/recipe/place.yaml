@@ -1,8 +1,8 @@
 # The packaged place skill's recipe, whole (docs/results.md, "Skills"), from the grasp skill
-# that experiment=grasp_and_lift made in the same folder:
-#   python scripts/train.py experiment=grasp_and_lift seed=0 out=runs/seed0
-#   python scripts/train.py experiment=place seed=0 out=runs/seed0
-# (experiment.grasp_skill=skills/grasp_and_lift starts from the packaged grasp skill instead.)
+# that recipe=grasp_and_lift made in the same folder:
+#   python scripts/train.py recipe=grasp_and_lift seed=0 out=runs/seed0
+#   python scripts/train.py recipe=place seed=0 out=runs/seed0
+# (recipe.grasp_skill=skills/grasp_and_lift starts from the packaged grasp skill instead.)
 # Episodes start from 500 successful grasps of that skill. Two PPO+GAIL+BC phases; then PPO+BC
 # without GAIL (its reward summed over 400 steps outweighed the task's) with place shaping,
 # 200 scripted demos (the paper's 50 do not cover drops above 0.26 m), and two phases at a
@@ -10,12 +10,12 @@
 # not start from) is left out, and all its phases here start from the same grasps (there, the
 # last two from two later grasp policies). Reported on 500 grasps of other seeds. 5.1 M frames.
 defaults:
-  - experiment_schema
+  - recipe_schema
   - _self_
 
 name: place
 skill: place
-recipe:
+chain:
   - name: place_starts
     grasp_states: {policy: "{grasp_skill}", n: 500, seed: 0}
   - name: place_demos200

@@ -1,11 +1,11 @@
-"""Typed schema of an experiment: a skill's whole recipe as an ordered list of steps
-(``conf/experiment/*.yaml``, run by ``vdemo/training/experiment.py``).
+"""Typed schema of a recipe: a skill's whole training as an ordered chain of steps
+(``conf/recipe/*.yaml``, run by ``vdemo/training/recipe.py``).
 
 Each step does one thing: ``train`` a run (root-config overrides, optionally from an earlier
 step's weights), ``select`` the best snapshot of a training step on its own seeds, record
 scripted ``demos`` (root-config overrides), make ``grasp_states`` from a grasp skill, ``package`` runs into the skill folder, or ``evaluate``
 the packaged skill. Steps refer to earlier steps by name; ``{out}`` in a value is the
-experiment's output folder and ``{grasp_skill}`` the grasp skill a place recipe starts from.
+recipe's output folder and ``{grasp_skill}`` the grasp skill a place recipe starts from.
 """
 
 from __future__ import annotations
@@ -35,12 +35,12 @@ class EvaluateStepConfig:
 
 
 @dataclass
-class ExperimentStepConfig:
+class RecipeStepConfig:
     name: str = ""
     train: list[str] | None = None  # overrides of the root config, after the command line's
     init_from: str | None = None  # train: an earlier train or select step's weights
     starts: str | None = None  # train (place): a grasp_states step whose states the episodes start from
-    seed_offset: int = 0  # train: the run's seed is the experiment's seed plus this
+    seed_offset: int = 0  # train: the run's seed is the recipe run's seed plus this
     select: str | None = None  # a train step (run with logger.snapshot_every) whose weights are ranked
     demos: list[str] | None = None  # overrides for the scripted recorder; written to <out>/<step>
     grasp_states: GraspStatesStepConfig | None = None
@@ -49,11 +49,11 @@ class ExperimentStepConfig:
 
 
 @dataclass
-class ExperimentConfig:
+class RecipeConfig:
     name: str | None = None  # None: scripts/train.py trains one stage
     skill: str | None = None  # the skill folder under out/ (its spec is copied from skills/<skill>)
     grasp_skill: str = "{out}/grasp_and_lift"  # what {grasp_skill} stands for
-    recipe: list[ExperimentStepConfig] = field(default_factory=list)  # the steps, in order
+    chain: list[RecipeStepConfig] = field(default_factory=list)  # the steps, in order
     # the ranking of snapshots (on seeds the report does not use) and the final report
     select_episodes: int = 200
     select_seeds: int = 2

@@ -1,4 +1,4 @@
-"""Experiments: a skill's whole recipe composes, fails on bad input before any work, runs end
+"""Recipes: a skill's whole training composes, fails on bad input before any work, runs end
 to end with preset=tiny (train, select, package, evaluate) and resumes where a kill stopped it."""
 
 import json
@@ -11,18 +11,18 @@ from omegaconf import OmegaConf
 from vdemo.config import CONF_DIR, ConfigError, load_config
 from vdemo.training import checkpoint as ckpt
 from vdemo.training.checkpoint import registry_root
-from vdemo.training.experiment import plan, run_experiment, state_name
+from vdemo.training.recipe import plan, run_recipe, state_name
 
-EXPERIMENTS = sorted(p.stem for p in (CONF_DIR / "experiment").glob("*.yaml"))
+RECIPES = sorted(p.stem for p in (CONF_DIR / "recipe").glob("*.yaml"))
 
 
 def command(out, *extra):
-    return ["experiment=grasp_and_lift", "preset=tiny", "logger.progress=false", f"out={out}", *extra]
+    return ["recipe=grasp_and_lift", "preset=tiny", "logger.progress=false", f"out={out}", *extra]
 
 
-@pytest.mark.parametrize("name", EXPERIMENTS)
-def test_every_shipped_experiment_composes_and_plans(name, tmp_path):
-    line = [f"experiment={name}", f"out={tmp_path}", "experiment.grasp_skill=skills/grasp_and_lift"]
+@pytest.mark.parametrize("name", RECIPES)
+def test_every_shipped_recipe_composes_and_plans(name, tmp_path):
+    line = [f"recipe={name}", f"out={tmp_path}", "recipe.grasp_skill=skills/grasp_and_lift"]
     steps = plan(load_config(line), line, tmp_path)
     assert [s.kind for s in steps][-2:] == ["package", "evaluate"]
     assert all(s.overrides for s in steps if s.kind == "train")
@@ -38,47 +38,47 @@ def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
 
 
 @pytest.mark.parametrize("change, message", [
-    ({"recipe": [{"name": "a", "train": ["task=grasp"], "init_from": "b"}]}, r"recipe.0.init_from='b'"),
-    ({"recipe": [{"name": "a", "train": ["task.max_stepz=3"]}]}, r"recipe.0 \(a\).train: .*max_stepz"),
-    ({"recipe": [{"name": "a"}]}, "give exactly one of"),
-    ({"recipe": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
-    ({"recipe": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
-    ({"skill": "no_such_skill"}, "experiment.skill=no_such_skill"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"], "init_from": "b"}]}, r"chain.0.init_from='b'"),
+    ({"chain": [{"name": "a", "train": ["task.max_stepz=3"]}]}, r"chain.0 \(a\).train: .*max_stepz"),
+    ({"chain": [{"name": "a"}]}, "give exactly one of"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
+    ({"chain": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
+    ({"skill": "no_such_skill"}, "recipe.skill=no_such_skill"),
 ])
 def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):
     cfg = load_config(command(tmp_path))
-    cfg.experiment = OmegaConf.merge(cfg.experiment, change)
+    cfg.recipe = OmegaConf.merge(cfg.recipe, change)
     with pytest.raises(ConfigError, match=message):
         plan(cfg, command(tmp_path), tmp_path)
 
 
 def test_place_names_the_grasp_skill_it_needs(tmp_path):
-    line = ["experiment=place", f"out={tmp_path}"]
-    with pytest.raises(ConfigError, match=r"place_starts\).grasp_states.policy: .*run experiment=grasp_and_lift"):
+    line = ["recipe=place", f"out={tmp_path}"]
+    with pytest.raises(ConfigError, match=r"place_starts\).grasp_states.policy: .*run recipe=grasp_and_lift"):
         plan(load_config(line), line, tmp_path)
 
 
-def test_an_experiment_does_not_write_over_another_run(tmp_path):
+def test_a_recipe_does_not_write_over_another_run(tmp_path):
     with pytest.raises(ConfigError, match="give out="):
-        run_experiment(load_config(["experiment=grasp_and_lift", "preset=tiny"]), [])
+        run_recipe(load_config(["recipe=grasp_and_lift", "preset=tiny"]), [])
     (tmp_path / "focus2").mkdir()
     with pytest.raises(ConfigError, match=r"already holds \['focus2'\]"):
-        run_experiment(load_config(command(tmp_path)), command(tmp_path))
+        run_recipe(load_config(command(tmp_path)), command(tmp_path))
 
 
 @pytest.mark.slow
 def test_the_tiny_chain_runs_end_to_end_and_resumes_where_it_was_killed(tmp_path):
     registry = sorted(registry_root().rglob("*")) if registry_root().exists() else []
     out = tmp_path / "exp"
-    stopped = run_experiment(load_config(command(out)), command(out), stop_after=("focus1", 1))
+    stopped = run_recipe(load_config(command(out)), command(out), stop_after=("focus1", 1))
     assert stopped["stopped"] == "focus1" and stopped["done"] == ["fixed_height", "random_height"]
     first = (out / "fixed_height" / "final.pt").stat().st_mtime_ns
     with pytest.raises(ConfigError, match="resume=true"):
-        run_experiment(load_config(command(out)), command(out))
+        run_recipe(load_config(command(out)), command(out))
     with pytest.raises(ConfigError, match="another recipe or command line"):
-        run_experiment(load_config(command(out, "seed=3", "resume=true")), command(out, "seed=3", "resume=true"))
+        run_recipe(load_config(command(out, "seed=3", "resume=true")), command(out, "seed=3", "resume=true"))
 
-    result = run_experiment(load_config(command(out, "resume=true")), command(out, "resume=true"))
+    result = run_recipe(load_config(command(out, "resume=true")), command(out, "resume=true"))
     assert result["stopped"] is None
     assert result["done"] == ["fixed_height", "random_height", "focus1", "focus2", "focus3", "top_weights",
                               "package", "evaluate"]
@@ -101,13 +101,13 @@ def test_the_tiny_chain_runs_end_to_end_and_resumes_where_it_was_killed(tmp_path
 
 @pytest.mark.slow
 def test_the_tiny_place_chain_records_demos_and_starts_from_the_grasp_skill(tmp_path):
-    line = ["experiment=place", "preset=tiny", "logger.progress=false", f"out={tmp_path}",
-            "experiment.grasp_skill=skills/grasp_and_lift"]
-    result = run_experiment(load_config(line), line)
+    line = ["recipe=place", "preset=tiny", "logger.progress=false", f"out={tmp_path}",
+            "recipe.grasp_skill=skills/grasp_and_lift"]
+    result = run_recipe(load_config(line), line)
     assert result["stopped"] is None and result["done"][-2:] == ["package", "evaluate"]
     state = json.loads((tmp_path / state_name("place")).read_text())["done"]
-    assert state["place_starts"]["n"] == 4 and state["report_starts"]["n"] == 4  # experiment.max_grasp_states
-    assert len(list((tmp_path / "place_demos200" / "episodes").iterdir())) == 2  # experiment.max_demos
+    assert state["place_starts"]["n"] == 4 and state["report_starts"]["n"] == 4  # recipe.max_grasp_states
+    assert len(list((tmp_path / "place_demos200" / "episodes").iterdir())) == 2  # recipe.max_demos
     trained = ckpt.load(tmp_path / "place_demos" / "final.pt")["config"]
     assert trained["algo"]["demos"] == str(tmp_path / "place_demos200") and trained["task"]["place_shaping"] == 2.0
     report = json.loads((tmp_path / "place" / "evaluation.json").read_text())

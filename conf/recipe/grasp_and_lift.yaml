@@ -1,5 +1,5 @@
 # The packaged grasp_and_lift skill's recipe, whole (docs/results.md, "Skills"):
-#   python scripts/train.py experiment=grasp_and_lift seed=0 out=runs/grasp_and_lift_seed0
+#   python scripts/train.py recipe=grasp_and_lift seed=0 out=runs/grasp_and_lift_seed0
 # Curriculum stages 1 and 2 (one height, then the training range), then three PPO+BC phases
 # that oversample tall top grasps (half the top-grasp episodes on 0.11-0.14 m). Side grasps
 # act with the second focus phase's weights; top grasps with the third focus phase's snapshot
@@ -7,12 +7,12 @@
 # The packaged lineage stopped that phase after 72 of its 125 updates; here it runs whole and
 # every snapshot (every 8 updates) and its end are ranked. 9 M frames in all.
 defaults:
-  - experiment_schema
+  - recipe_schema
   - _self_
 
 name: grasp_and_lift
 skill: grasp_and_lift
-recipe:
+chain:
   - name: fixed_height
     train: [task=grasp, stage=fixed_height, preset.phase_frames=null,
             "stage.phases=[{name:ppo_gail_bc,frames:1000000,lr:2.5e-4,gail:true,bc:true},{name:ppo_gail_1,frames:1000000,lr:5.0e-5,gail:true,bc:false}]"]
