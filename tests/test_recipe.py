@@ -58,6 +58,17 @@ def test_place_names_the_grasp_skill_it_needs(tmp_path):
         plan(load_config(line), line, tmp_path)
 
 
+@pytest.mark.slow
+def test_a_recipe_killed_in_its_first_step_resumes(tmp_path):
+    out = tmp_path / "exp"
+    stopped = run_recipe(load_config(command(out)), command(out), stop_after=("fixed_height", 1))
+    assert stopped["stopped"] == "fixed_height" and stopped["done"] == []
+    resumed = run_recipe(load_config(command(out, "resume=true")), command(out, "resume=true"),
+                         stop_after=("random_height", 1))
+    assert resumed["done"] == ["fixed_height"]
+    assert list(pd.read_csv(out / "fixed_height" / "metrics.csv")["update"]) == [1, 2, 3, 4]  # 2 phases x 2
+
+
 def test_a_recipe_does_not_write_over_another_run(tmp_path):
     with pytest.raises(ConfigError, match="give out="):
         run_recipe(load_config(["recipe=grasp_and_lift", "preset=tiny"]), [])

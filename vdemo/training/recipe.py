@@ -160,6 +160,7 @@ def run_recipe(cfg, command_line: list[str], *, stop_after: tuple[str, int] | No
             raise ConfigError(f"out={cfg.out} already holds {taken} and no {state_path.name}; choose another out=")
         state = {"recipe": recipe, "done": {}}
     out.mkdir(parents=True, exist_ok=True)
+    storage.write_text_atomic(state_path, json.dumps(state, indent=1))  # before the first step: a kill in it resumes
     for step in steps:
         if step.name in state["done"]:
             continue
