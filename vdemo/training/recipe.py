@@ -55,17 +55,17 @@ def step_overrides(command_line: list[str]) -> list[str]:
 def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
     """The recipe's steps, validated, with each training step's overrides; fails naming the
     step and key before any work."""
-    exp = cfg.recipe
-    if not exp.chain:
-        raise ConfigError(f"recipe={exp.name}: recipe.chain is empty")
-    if exp.skill is None or not (repo_path("skills") / exp.skill / SPEC).is_file():
-        raise ConfigError(f"recipe.skill={exp.skill}: no skills/{exp.skill}/{SPEC} to copy the spec from")
-    for t in exp.select_grasp_types:
+    rc = cfg.recipe
+    if not rc.chain:
+        raise ConfigError(f"recipe={rc.name}: recipe.chain is empty")
+    if rc.skill is None or not (repo_path("skills") / rc.skill / SPEC).is_file():
+        raise ConfigError(f"recipe.skill={rc.skill}: no skills/{rc.skill}/{SPEC} to copy the spec from")
+    for t in rc.select_grasp_types:
         if t not in GRASP_TYPES:
             raise ConfigError(f"recipe.select_grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
     inherited = step_overrides(command_line)
     steps: list[Step] = []
-    for i, s in enumerate(exp.chain):
+    for i, s in enumerate(rc.chain):
         where = f"recipe.chain.{i}"
         kinds = [k for k in STEP_KINDS if s.get(k) is not None]
         if len(kinds) != 1:
@@ -85,8 +85,6 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             if s.starts is not None:
                 ref("starts", s.starts, ("grasp_states",))
             step.overrides = [*inherited, *(fill(o, cfg, out) for o in s.train), f"seed={cfg.seed + s.seed_offset}"]
-            if s.init_from is not None:
-                step.overrides.append(f"init_from={out / s.init_from / FINAL}")  # a placeholder until it exists
             try:
                 load_config(step.overrides)
             except Exception as error:  # noqa: BLE001 - Hydra's and the schema's errors alike
@@ -114,7 +112,7 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             source = fill(s.grasp_states.policy, cfg, out)
             if not source.startswith("latest:") and not repo_path(source).exists():
                 raise ConfigError(f"{where} ({s.name}).grasp_states.policy: {source} does not exist; a place recipe "
-                                  f"starts from recipe.grasp_skill={exp.grasp_skill}: run recipe=grasp_and_lift "
+                                  f"starts from recipe.grasp_skill={rc.grasp_skill}: run recipe=grasp_and_lift "
                                   "with the same out= first, or name a skill (recipe.grasp_skill=skills/grasp_and_lift)")
         elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
             ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
@@ -182,8 +180,8 @@ def _train(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.training.trainer import train
 
     run_dir = out / step.name
-    overrides = [o for o in step.overrides if not o.startswith("init_from=")]
-    if step.spec.init_from is not None:
+    overrides = list(step.overrides)
+    if step.spec.init_from is not None:  # known once that step has run
         overrides.append(f"init_from={weights_of(step.spec.init_from, done)}")
     if (run_dir / CHECKPOINT).is_file():
         overrides.append("resume=true")
