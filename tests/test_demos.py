@@ -115,39 +115,6 @@ def test_failed_episodes_are_counted_and_kept_out(tmp_path):
     assert not (tmp_path / "d").exists()  # no episode: no dataset folder left behind
 
 
-def test_keyboard_operator_moves_rotates_and_toggles():
-    from vdemo import geometry as geo
-    from vdemo.collectors.devices import GLFW_CODES, KeyboardOperator
-
-    op = KeyboardOperator(step=0.01, angle=np.deg2rad(10))
-    op.reset(None, np.array([0, 0, 0.2, 1, 0, 0, 0]))
-    for key in ("W", "W", "A", "F", "SPACE", "Q"):
-        op.on_key(GLFW_CODES[key])
-    ctrl = op(None, None)
-    assert np.allclose(ctrl.pos, [0.02, 0.01, 0.19]) and ctrl.grip
-    assert np.rad2deg(geo.quat_angle(ctrl.quat)) == pytest.approx(10)
-    assert not op.should_stop()
-    op.on_key(GLFW_CODES["BACKSPACE"])
-    assert op.should_stop() and op.discarded
-
-
-def test_spacemouse_without_package_says_what_to_install(monkeypatch):
-    import builtins
-
-    real = builtins.__import__
-
-    def fake(name, *a, **k):
-        if name == "pyspacemouse":
-            raise ImportError("no module")
-        return real(name, *a, **k)
-
-    monkeypatch.setattr(builtins, "__import__", fake)
-    from vdemo.collectors.devices import SpaceMouseOperator
-
-    with pytest.raises(RuntimeError, match="spacemouse"):
-        SpaceMouseOperator()
-
-
 def test_committed_demo_datasets_match_the_envs():
     from vdemo.config import repo_path
 

@@ -267,6 +267,21 @@ class OperatorStyle:
     hold_after_grasp: int = 3  # decisions to wait once G = 1 before lifting
 
 
+TELEOP_CAMERAS = ("front", "side", "top")
+
+
+@dataclass
+class TeleopConfig:
+    """A person's teleoperation window (keyboard or SpaceMouse)."""
+
+    width: int = 1024
+    height: int = 720
+    camera: str = "front"  # front | side | top; 1/2/3 switch, the mouse orbits
+    lead: float = 0.02  # m per axis the commanded pose may run ahead of the end effector
+    banner_seconds: float = 1.5  # how long an episode's outcome stays on screen
+    real_time: bool = True  # pace decisions at env.physics.control_timestep
+
+
 @dataclass
 class DemosConfig:
     n: int = 50  # successful episodes to keep
@@ -277,6 +292,7 @@ class DemosConfig:
     append: bool = False  # add to an existing dataset (e.g. after a killed run) instead of refusing
     max_attempts: int | None = None  # episodes to try at most per grasp type; None: 3 x n
     style: OperatorStyle = field(default_factory=OperatorStyle)
+    teleop: TeleopConfig = field(default_factory=TeleopConfig)
 
 
 @dataclass
@@ -493,6 +509,12 @@ def validate(cfg: DictConfig) -> None:
                           f"collector.num_envs={cfg.collector.num_envs}: every env needs a frame per batch")
     if cfg.demos.max_attempts is not None:
         _range(cfg, "demos.max_attempts", 1, None)
+    _range(cfg, "demos.teleop.width", 200, 8192)
+    _range(cfg, "demos.teleop.height", 200, 8192)
+    _range(cfg, "demos.teleop.lead", 0.0, 0.2)
+    _range(cfg, "demos.teleop.banner_seconds", 0.0, 60.0)
+    if cfg.demos.teleop.camera not in TELEOP_CAMERAS:
+        raise ConfigError(f"demos.teleop.camera={cfg.demos.teleop.camera!r}: choose one of {', '.join(TELEOP_CAMERAS)}")
     style = "demos.style"
     _above(cfg, f"{style}.speed", 0.0)
     _range(cfg, f"{style}.speed_jitter", 0.0, 0.99)  # a speed of (1 +- jitter) x speed stays positive

@@ -1,93 +1,105 @@
-"""Teleoperation devices behind the ``Operator`` interface: keyboard (MuJoCo viewer) and
-SpaceMouse (``pyspacemouse``, optional). Both move a virtual controller; the shared
-``controller_to_action`` mapping turns it into env actions, as for the scripted operator.
+"""Teleoperation devices behind the ``Operator`` interface: keyboard and SpaceMouse
+(``pyspacemouse``, optional). Both are velocity devices: each decision the controller pose
+moves by the device's deflection times the env's per-decision limits (M_P, M_theta), so a
+held key or a pushed puck moves the gripper as fast as the env lets it. The controller may
+lead the end effector by at most ``lead`` per axis: when a contact stops the gripper, the
+commanded pose waits for it instead of running away. The shared ``controller_to_action``
+mapping turns the controller into env actions, as for the scripted operator.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from vdemo import geometry as geo
+from vdemo.collectors import keys
 from vdemo.collectors.teleop import ControllerState, Operator
-
-# GLFW key codes, as the MuJoCo viewer's key callback reports them
-KEYS = {
-    "W": (0, +1), "S": (0, -1), "A": (1, +1), "D": (1, -1), "R": (2, +1), "F": (2, -1),
-}
-ROTATE_KEYS = {"Q": ([0, 0, 1], +1), "E": ([0, 0, 1], -1), "Z": ([1, 0, 0], +1), "X": ([1, 0, 0], -1)}
-KEY_MAP = """keyboard teleoperation (MuJoCo viewer window focused):
-  W/S  +x/-x     A/D  +y/-y     R/F  up/down
-  Q/E  yaw +/-   Z/X  roll about the closing axis +/-
-  SPACE toggle grip   ENTER finish and keep the episode   BACKSPACE discard it"""
-GLFW_CODES = {**{k: ord(k) for k in [*KEYS, *ROTATE_KEYS]}, "SPACE": 32, "ENTER": 257, "BACKSPACE": 259}
+from vdemo.envs.observations import LAYOUTS
 
 
-class KeyboardOperator(Operator):
-    """Each key press moves the controller by ``step`` m or ``angle`` rad."""
+class DeviceError(ValueError):
+    """A teleoperation device is missing or unreadable."""
 
-    def __init__(self, step: float = 0.01, angle: float = np.deg2rad(10)):
-        self.step, self.angle = step, angle
-        self.finished = self.discarded = False
+
+class VelocityOperator(Operator):
+    """A controller moved by a velocity each decision; ``velocity`` says which."""
+
+    def __init__(self, task: str, max_translation: float, max_rotation: float, lead: float = 0.02):
+        self.layout = LAYOUTS[task]
+        self.max_translation, self.max_rotation, self.lead = max_translation, max_rotation, lead
+        self.ctrl = ControllerState(np.zeros(3), np.array([1.0, 0, 0, 0]), False)
 
     def reset(self, observation, target_pose) -> None:
+        """The controller starts on the target, closed if the episode starts with the object
+        held (place), so that nothing is dropped before the person acts."""
         target_pose = np.asarray(target_pose, np.float64)
-        self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), False)
-        self.finished = self.discarded = False
+        held = bool(self.layout.unpack(np.asarray(observation))["grasped"][0] > 0.5)
+        self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), held)
 
-    def on_key(self, keycode: int) -> None:
-        name = next((k for k, v in GLFW_CODES.items() if v == keycode), None)
-        if name in KEYS:
-            axis, sign = KEYS[name]
-            self.ctrl.pos = self.ctrl.pos.copy()
-            self.ctrl.pos[axis] += sign * self.step
-        elif name in ROTATE_KEYS:
-            axis, sign = ROTATE_KEYS[name]
-            # yaw in the world frame, roll in the controller frame
-            turn = geo.axis_angle_quat(axis, sign * self.angle)
-            q = geo.quat_mul(turn, self.ctrl.quat) if name in "QE" else geo.quat_mul(self.ctrl.quat, turn)
-            self.ctrl.quat = q / np.linalg.norm(q)
-        elif name == "SPACE":
-            self.ctrl.grip = not self.ctrl.grip
-        elif name == "ENTER":
-            self.finished = True
-        elif name == "BACKSPACE":
-            self.discarded = True
+    def toggle_grip(self) -> None:
+        self.ctrl.grip = not self.ctrl.grip
+
+    def velocity(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(translation in the world frame, rotation vector in the world frame, rotation
+        vector in the gripper frame), each in units of the per-decision limit (norm <= 1)."""
+        raise NotImplementedError
 
     def __call__(self, observation, target_pose) -> ControllerState:
+        move, turn_world, turn_local = self.velocity()
+        ee = np.asarray(self.layout.unpack(np.asarray(observation))["ee_pos"], np.float64)
+        pos = self.ctrl.pos + self.max_translation * move
+        self.ctrl.pos = np.clip(pos, ee - self.lead, ee + self.lead)
+        q = self.ctrl.quat
+        for vec, world in ((turn_world, True), (turn_local, False)):
+            angle = float(np.linalg.norm(vec))
+            if angle > 1e-9:
+                turn = geo.axis_angle_quat(vec, self.max_rotation * min(angle, 1.0))
+                q = geo.quat_mul(turn, q) if world else geo.quat_mul(q, turn)
+        self.ctrl.quat = q / np.linalg.norm(q)
         return self.ctrl
 
-    def should_stop(self) -> bool:
-        return self.finished or self.discarded
+
+class KeyboardOperator(VelocityOperator):
+    """Velocity from the held keys (``keys.held_motion``); ``held()`` names the keys held now."""
+
+    def __init__(self, held: Callable[[], set[str]], task: str, max_translation: float,
+                 max_rotation: float, lead: float = 0.02):
+        super().__init__(task, max_translation, max_rotation, lead)
+        self.held = held
+
+    def velocity(self):
+        direction, yaw, roll, speed = keys.held_motion(self.held())
+        return speed * direction, speed * np.array([0, 0, yaw]), speed * np.array([roll, 0, 0])
 
 
-class SpaceMouseOperator(Operator):
-    """6-DoF SpaceMouse: the puck's deflection is a controller velocity; button 0 toggles grip."""
+class SpaceMouseOperator(VelocityOperator):
+    """6-DoF SpaceMouse: the puck's deflection (each axis in [-1, 1]) is the controller's
+    velocity in the world frame; button 0 toggles the grip."""
 
-    def __init__(self, speed: float = 0.004, angular_speed: float = np.deg2rad(1.5)):
+    def __init__(self, task: str, max_translation: float, max_rotation: float, lead: float = 0.02,
+                 deadzone: float = 0.05):
+        super().__init__(task, max_translation, max_rotation, lead)
         try:
             import pyspacemouse
         except ImportError as err:
-            raise RuntimeError("demos.operator=spacemouse needs the optional package: "
+            raise DeviceError("demos.operator=spacemouse needs the optional package: "
                                "pip install -e '.[spacemouse]'") from err
         if not pyspacemouse.open():
-            raise RuntimeError("no SpaceMouse found: is it plugged in and readable (udev rules)?")
+            raise DeviceError("no SpaceMouse found: is it plugged in and readable (udev rules)?")
         self._device = pyspacemouse
-        self.speed, self.angular_speed = speed, angular_speed
+        self.deadzone = deadzone
         self._button = False
 
-    def reset(self, observation, target_pose) -> None:
-        target_pose = np.asarray(target_pose, np.float64)
-        self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), False)
-
-    def __call__(self, observation, target_pose) -> ControllerState:
+    def velocity(self):
         s = self._device.read()
-        self.ctrl.pos = self.ctrl.pos + self.speed * np.array([s.x, s.y, s.z])
-        rot = np.array([s.roll, s.pitch, s.yaw]) * self.angular_speed
-        if np.linalg.norm(rot) > 1e-9:
-            turn = geo.axis_angle_quat(rot, float(np.linalg.norm(rot)))
-            self.ctrl.quat = geo.quat_mul(turn, self.ctrl.quat)
+        axes = np.array([s.x, s.y, s.z, s.roll, s.pitch, s.yaw], np.float64)
+        axes[np.abs(axes) < self.deadzone] = 0.0
         pressed = bool(s.buttons and s.buttons[0])
         if pressed and not self._button:
-            self.ctrl.grip = not self.ctrl.grip
+            self.toggle_grip()
         self._button = pressed
-        return self.ctrl
+        move = axes[:3] / max(1.0, float(np.linalg.norm(axes[:3])))
+        turn = axes[3:] / max(1.0, float(np.linalg.norm(axes[3:])))
+        return move, turn, np.zeros(3)

@@ -11,14 +11,19 @@ from vdemo.collectors.teleop import Operator, controller_to_action
 from vdemo.envs.observations import GRIP, MOVE, split_action
 
 
-def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, on_step=None) -> TensorDict:
+def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, on_reset=None,
+                     on_step=None, stop=None) -> TensorDict:
     """One episode; returns the stacked TensorDict of steps (TorchRL layout with ``next``).
 
-    ``on_step(env)`` is called after every step (used to grab video frames)."""
+    ``on_reset(env)`` is called once the episode has started and ``on_step(env)`` after every
+    step (a window draws, a video grabs frames); a true ``stop()`` ends the episode after
+    the step (a person's keep or discard)."""
     if seed is not None:
         env.set_seed(seed)
     td = env.reset()
     operator.reset(td["observation"].numpy(), td["target_pose"].numpy())
+    if on_reset is not None:
+        on_reset(env)
     max_t = float(cfg.env.action.max_translation)
     max_r = float(np.deg2rad(cfg.env.action.max_rotation_deg))
     steps = []
@@ -32,7 +37,7 @@ def operator_episode(env, operator: Operator, cfg, *, seed: int | None = None, o
         steps.append(td.clone())
         if on_step is not None:
             on_step(env)
-        if td["next", "done"].item() or operator.should_stop():
+        if td["next", "done"].item() or (stop is not None and stop()):
             break
         td = step_mdp(td)
     return torch.stack(steps)

@@ -45,7 +45,3 @@ class Operator:
 
     def __call__(self, observation: np.ndarray, target_pose: np.ndarray) -> ControllerState:
         raise NotImplementedError
-
-    def should_stop(self) -> bool:
-        """A person can end an episode early (finish or discard); scripts never do."""
-        return False
