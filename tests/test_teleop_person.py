@@ -139,3 +139,33 @@ def test_a_person_discards_redoes_grasps_and_closes_the_window(display, tmp_path
     fresh = make_env(cfg)
     fresh.set_seed(2)  # the discarded and redone episodes left the kept one's start untouched
     assert torch.equal(fresh.reset()["observation"], data.episode(0)["observation"][0])
+
+
+def test_a_person_records_a_side_grasp_by_holding_keys(display, tmp_path):
+    from vdemo.collectors.demos import DemoDataset
+
+    out = tmp_path / "demos"
+    env = dict(os.environ, DISPLAY=display)
+    side = [o.replace("demos.n=2", "demos.n=1").replace("top_fraction=1.0", "top_fraction=0.0") for o in OVERRIDES]
+    proc = subprocess.Popen([sys.executable, "scripts/record_demos.py", *side, f"demos.out={out}",
+                             f"hydra.run.dir={tmp_path / 'hydra'}"], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        window = find_window(env, proc, "vdemo teleoperation")
+        xdotool(env, "windowfocus", "--sync", window)
+        hold(env, "z", 4.0)  # roll ~80 degrees: the fingers point along +y
+        hold(env, "d", 0.8)  # at 5 mm a decision: back 8 cm in -y, down 16 cm, in 8 cm to the cylinder
+        hold(env, "f", 1.6)
+        xdotool(env, "key", "2")  # the side camera
+        hold(env, "a", 0.8)
+        text = overlay_text(display, tmp_path)
+        xdotool(env, "key", "space")
+        time.sleep(1.0)
+        hold(env, "r", 1.0)
+        stdout, _ = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, stdout
+    assert "side grasp" in text and "side" in text.split("camera")[-1], text
+    assert "side: 1/1" in stdout, stdout
+    assert DemoDataset(out).meta(0)["success"]
