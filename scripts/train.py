@@ -4,7 +4,8 @@ Phases as the stage lists them (PPO+GAIL+BC, then PPO+GAIL), each from the previ
 weights; ``stage=random_height`` starts from the latest ``fixed_height`` run; ``task=place``
 starts episodes from successful grasps of the latest trained grasp policy.
 ``hydra.run.dir=<run> resume=true`` continues a killed run; a folder that holds a run is
-refused unless ``resume=true`` or ``overwrite=true``.
+refused unless ``resume=true`` or ``overwrite=true``. A submitit job requeued after a
+preemption resumes by itself (``run_folder.requeued``).
 
 ``recipe=<name> out=<folder>`` runs a skill's whole recipe instead (conf/recipe/:
 every stage and phase, snapshot selection, packaging, evaluation), resumable with
@@ -20,7 +21,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from vdemo.cli import user_errors
-from vdemo.config import register_configs, validate
+from vdemo.config import register_configs, repo_path, validate
+from vdemo.training import run_folder
 from vdemo.training.trainer import train
 
 
@@ -30,12 +32,16 @@ def main(cfg: DictConfig) -> None:
     with user_errors():
         validate(cfg)
         if cfg.recipe.name is not None:
-            from vdemo.training.recipe import run_recipe
+            from vdemo.training.recipe import run_recipe, state_name
 
+            if cfg.out is not None:
+                run_folder.requeued(cfg, repo_path(cfg.out), repo_path(cfg.out) / state_name(cfg.recipe.name))
             result = run_recipe(cfg, list(HydraConfig.get().overrides.task))
             print(f"recipe {cfg.recipe.name}: {len(result['done'])} steps done in {result['out']}")
             return
-        result = train(cfg, Path(HydraConfig.get().runtime.output_dir))
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        run_folder.requeued(cfg, run_dir)
+        result = train(cfg, run_dir)
     last = result["rows"][-1] if result["rows"] else {}
     print(f"done: {result['updates']} updates, final checkpoint {result['final']}, "
           f"recent success {last.get('success_recent', float('nan')):.3f}")

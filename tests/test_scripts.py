@@ -212,3 +212,47 @@ def test_a_tiny_sweep_through_the_local_submitit_launcher_finishes_and_is_summar
     assert summary.returncode == 0, summary.stderr
     point = [line for line in summary.stdout.splitlines() if "| 2 (0 1) |" in line]  # one point, both seeds
     assert len(point) == 1 and "preset=tiny" in point[0] and "seed=" not in point[0]
+
+
+def test_a_preempted_local_submitit_job_is_requeued_and_resumes_where_it_stopped(tmp_path):
+    import os
+    import signal
+    import time
+
+    import pandas as pd
+
+    env = {**os.environ, "VDEMO_REGISTRY": str(tmp_path / "registry")}
+    sweep = tmp_path / "sweep"
+    sweeper = subprocess.Popen([sys.executable, "scripts/train.py", "-m", "hydra/launcher=local", "task=grasp",
+                                "stage=fixed_height", "preset=tiny", "preset.phase_frames=5120",
+                                "preset.max_phase_frames=5120", "logger.progress=false", "seed=0",
+                                f"hydra.sweep.dir={sweep}"], cwd=ROOT, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    metrics = sweep / "0" / "metrics.csv"
+    try:
+        until = time.monotonic() + 240
+        while not (metrics.is_file() and len(metrics.read_text().splitlines()) > 3):  # 3 updates logged
+            assert time.monotonic() < until and sweeper.poll() is None, "the job did not start training"
+            time.sleep(0.2)
+        job = subprocess.run(["pgrep", "-f", f"submitit.core._submit.*{sweep}"], capture_output=True, text=True,
+                             check=True).stdout.split()
+        os.kill(int(job[0]), signal.SIGUSR2)  # what SLURM sends before a preemption; submitit requeues
+        stdout, _ = sweeper.communicate(timeout=300)
+    finally:
+        sweeper.kill()
+    assert sweeper.returncode == 0, stdout
+    logs = "".join(p.read_text() for p in (sweep / ".submitit").rglob("*_log.*"))
+    assert "requeued job: resuming" in logs and "resumed at phase" in logs, logs[-3000:]
+    rows = pd.read_csv(metrics)
+    assert rows["update"].is_unique and (sweep / "0" / "final.pt").is_file()  # nothing lost, nothing twice
+    assert len(rows) == 3 * 20  # the stage's 3 phases of 20 updates each
+
+
+@pytest.mark.parametrize("bad, named", [("hydra.launcher.partitionn=cpu", "partitionn"),
+                                        ("hydra/launcher=slrum", "hydra/launcher/slrum")])
+def test_a_launcher_key_that_does_not_exist_is_refused_before_any_job(tmp_path, bad, named):
+    overrides = [bad] if bad.startswith("hydra/launcher=") else ["hydra/launcher=slurm", bad]
+    out = subprocess.run([sys.executable, "scripts/train.py", "-m", *overrides, "task=grasp", "preset=tiny",
+                          f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert out.returncode != 0 and named in out.stderr + out.stdout
+    assert not (tmp_path / "sweep").exists()

@@ -5,11 +5,14 @@ A folder holds one run. A new run refuses a folder that already holds one unless
 ``overwrite=true`` (which deletes that run's files first); ``resume=true`` continues the run
 only under the config it was started with; a lock is held while the run writes, so a
 second training into the same folder is refused at once instead of mixing two runs' files.
+A submitit job that was preempted and requeued runs again with its first command line, so
+``requeued`` turns that command into a resume (or, before the first checkpoint, a restart).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import shutil
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
@@ -31,6 +34,28 @@ LOSSES = ("loss_objective", "loss_critic", "loss_entropy")
 
 def holds_run(run_dir: Path) -> bool:
     return any((run_dir / name).exists() for name in (CHECKPOINT, FINAL, METRICS))
+
+
+def in_submitit_job() -> bool:
+    return bool(os.environ.get("SUBMITIT_EXECUTOR"))
+
+
+def requeued(cfg, run_dir: Path, state_file: Path | None = None) -> bool:
+    """In a submitit job whose folder already holds its run (a requeue after a preemption or
+    a timeout), set ``resume`` (or ``overwrite`` when no checkpoint was written yet) and say
+    so; ``state_file`` is what a recipe keeps instead of a checkpoint."""
+    if not in_submitit_job() or cfg.resume or cfg.overwrite:
+        return False
+    run_dir = Path(run_dir)
+    if (state_file or run_dir / CHECKPOINT).is_file():
+        cfg.resume = True
+        print(f"requeued job: resuming from {state_file or run_dir / CHECKPOINT}")
+        return True
+    if state_file is None and holds_run(run_dir):
+        cfg.overwrite = True
+        print(f"requeued job: {run_dir} has no {CHECKPOINT} yet, starting it again")
+        return True
+    return False
 
 
 @contextmanager
