@@ -5,10 +5,10 @@ defaults:
   - stage: fixed_height
   - env: default
   - algo: ppo_gail_bc
-  - collector: default
   - logger: csv
   - recipe: null   # recipe=<name>: a skill's whole recipe (conf/recipe/)
   - preset: default
+  - collector: local   # after the preset: collector=ray sets its own worker count
   - _self_
 
 seed: 0

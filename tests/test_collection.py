@@ -82,3 +82,57 @@ def test_collector_seeds_differ_by_update():
 def test_bad_collection_settings_fail_naming_the_key(override, key):
     with pytest.raises(ConfigError, match=key):
         validate(load_config(["task=grasp", *override]))
+
+
+RAY = ["task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false", "collector=ray"]
+
+
+def test_a_ray_address_that_does_not_answer_fails_within_its_timeout():
+    import time
+
+    from vdemo.training.collection import connect_ray
+
+    for address in ("10.255.255.1:6379", "127.0.0.1:1"):  # no Ray there (or no route), refused
+        cfg = load_config([*RAY, f"collector.ray.address={address}", "collector.ray.connect_timeout_s=6"])
+        start = time.monotonic()
+        with pytest.raises(ConfigError, match="collector.ray.address"):
+            connect_ray(cfg.collector.ray)
+        assert time.monotonic() - start < 8
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="warning")
+    yield ray
+    ray.shutdown()
+
+
+def test_ray_collectors_send_their_frames_and_take_the_weights_of_the_last_update(local_ray):
+    cfg = load_config(RAY)
+    agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
+    collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=3 * 64, seed=0)
+    batches = iter(collector)
+    try:
+        first = next(batches)
+        assert first.shape == (4, 16)  # 2 remote collectors x 2 envs, 16 steps each: 64 frames
+        assert _log_prob_gap(agent, first) < 1e-4
+        with torch.no_grad():
+            for p in agent.policy_params():
+                p.add_(0.3 * torch.randn_like(p))
+            agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
+        assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
+        sync_weights(collector)
+        assert _log_prob_gap(agent, next(batches)) < 1e-4
+    finally:
+        collector.shutdown()
+
+
+@pytest.mark.slow
+def test_a_tiny_training_collects_on_ray(local_ray, tmp_path):
+    result = train(load_config(RAY), tmp_path)
+    assert result["final"] is not None
+    df = pd.read_csv(tmp_path / "metrics.csv")
+    per_phase = df.groupby("phase_index")["frames"]  # a phase counts its own frames
+    assert per_phase.apply(lambda f: list(f) == [256 * (i + 1) for i in range(len(f))]).all(), df["frames"]
+    assert df["phase_index"].nunique() == 3  # every update had a whole batch from the actors

@@ -253,6 +253,7 @@ def test_a_preempted_local_submitit_job_is_requeued_and_resumes_where_it_stopped
 def test_a_launcher_key_that_does_not_exist_is_refused_before_any_job(tmp_path, bad, named):
     overrides = [bad] if bad.startswith("hydra/launcher=") else ["hydra/launcher=slurm", bad]
     out = subprocess.run([sys.executable, "scripts/train.py", "-m", *overrides, "task=grasp", "preset=tiny",
-                          f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+                          f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=ROOT, capture_output=True, text=True, timeout=120,
+                         check=False)
     assert out.returncode != 0 and named in out.stderr + out.stdout
     assert not (tmp_path / "sweep").exists()

@@ -227,11 +227,26 @@ class AlgoConfig:
 
 
 @dataclass
+class RayCollectorConfig:
+    """collector=ray: the environments step in Ray actors (TorchRL RayCollector)."""
+
+    address: str | None = None  # None: start a local Ray instance; "auto" or "<head>:6379": join a cluster
+    collectors: int = 2  # remote collectors (one Ray actor each); collector.num_envs split over them
+    cpus_per_collector: float = 1.0
+    connect_timeout_s: float = 15.0  # joining an address takes at most this (a child process tries it first)
+
+
+COLLECTOR_BACKENDS = ("local", "ray")
+
+
+@dataclass
 class CollectorConfig:
+    backend: str = "local"  # local | ray (collector=ray)
     num_envs: int = 16  # environments stepped together, over all workers
     workers: int = 1  # processes that step them (vdemo/training/collection.py); 1: the training process
     frames_per_batch: int = 64_000  # paper's buffer size: frames per PPO update
     max_grad_norm: float = 0.0  # 0: no clipping (ML-Agents does not clip)
+    ray: RayCollectorConfig = field(default_factory=RayCollectorConfig)
 
 
 @dataclass
@@ -499,6 +514,21 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "logger.snapshot_every", 0, None)
     _range(cfg, "collector.max_grad_norm", 0.0, None)
     _range(cfg, "collector.workers", 1, None)
+    if cfg.collector.backend not in COLLECTOR_BACKENDS:
+        raise ConfigError(f"collector.backend={cfg.collector.backend!r}: choose collector=local or collector=ray")
+    if cfg.collector.backend == "ray":
+        if cfg.collector.workers != 1:
+            raise ConfigError(f"collector.workers={cfg.collector.workers} is for collector=local; with collector=ray "
+                              "each actor steps its environments in one process: set collector.ray.collectors")
+        _range(cfg, "collector.ray.collectors", 1, None)
+        _above(cfg, "collector.ray.cpus_per_collector", 0.0)
+        _above(cfg, "collector.ray.connect_timeout_s", 0.0)
+        if cfg.collector.num_envs % cfg.collector.ray.collectors:
+            raise ConfigError(f"collector.num_envs={cfg.collector.num_envs} does not split evenly over "
+                              f"collector.ray.collectors={cfg.collector.ray.collectors}")
+        if cfg.collector.frames_per_batch % cfg.collector.ray.collectors:
+            raise ConfigError(f"collector.frames_per_batch={cfg.collector.frames_per_batch} does not split evenly "
+                              f"over collector.ray.collectors={cfg.collector.ray.collectors}")
     if cfg.collector.num_envs % cfg.collector.workers:
         raise ConfigError(f"collector.num_envs={cfg.collector.num_envs} does not split evenly over "
                           f"collector.workers={cfg.collector.workers}")
