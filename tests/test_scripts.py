@@ -40,6 +40,16 @@ def test_bench_train_prints_the_ratio_to_the_physics_limit_and_registers_nothing
     assert bad.returncode != 0 and bad.stderr.startswith("error: updates= and profile=")
 
 
+def test_bench_collect_times_local_and_ray_collection_in_one_run():
+    out = run("scripts/bench_collect.py", "batches=1", "preset=tiny", "collector.workers=2")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.strip().splitlines()
+    assert lines[-3].startswith("local:") and lines[-2].startswith("ray  :") and "batch of 256" in lines[-2]
+    assert lines[-1].startswith("ray / local frames/s: ") and "overhead per batch" in lines[-1]
+    bad = run("scripts/bench_collect.py", "batches=0")
+    assert bad.returncode != 0 and "batches=" in bad.stderr
+
+
 def test_bench_train_profiles_a_run_with_worker_processes():
     out = run("scripts/bench_train.py", "updates=2", "preset=tiny", "collector.workers=2", "profile=5")
     assert out.returncode == 0, out.stderr
