@@ -16,7 +16,7 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 from vdemo.recipe_config import RecipeConfig
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
-TASKS = ("grasp", "place")
+TASKS = ("grasp", "place", "push")
 GRASP_TYPES = ("top", "side")
 UPDATE_DTYPES = ("float32", "bfloat16")
 
@@ -146,6 +146,14 @@ class TaskConfig:
     # place: the hand stays closed whatever C says; opening is the release operator's, and in
     # training any opening during place only ended the episode as a failure
     hold_grip: bool = False
+    # push (ours): slide a standing object too wide to grasp into a zone on the table
+    push_diameter: list[float] = field(default_factory=lambda: [0.06, 0.08])  # m; the hand opens 0.05
+    push_distance: list[float] = field(default_factory=lambda: [0.08, 0.15])  # m, zone from the start
+    n_push: int = 10  # consecutive steps in the zone, upright, for success
+    reward_push: float = 0.1  # each step in the zone and upright
+    push_shaping: float = 5.0  # x the step's decrease of the base-to-zone distance (potential-based)
+    push_tip_deg: float = 30.0  # the object's axis further from vertical: tipped over (failure)
+    push_lift_limit: float = 0.01  # m the object's base may rise off the table: more is a lift (failure)
     grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
     # task-specific training: phases (and start) that replace a stage's for this task
     stage_phases: dict[str, list[PhaseConfig]] = field(default_factory=dict)
@@ -477,14 +485,23 @@ def validate(cfg: DictConfig) -> None:
     _box(cfg, "env.world.object_low", "env.world.object_high", 2)
     _box(cfg, "env.world.region_low", "env.world.region_high", 3)
     _range(cfg, "task.max_steps", 1, None)
-    if cfg.task.hold_grip and cfg.task.name != "place":
-        raise ConfigError(f"task.hold_grip=true is for the place task; task.name={cfg.task.name!r} must open and close")
+    if cfg.task.hold_grip and cfg.task.name not in ("place", "push"):
+        raise ConfigError(f"task.hold_grip=true is for the place and push tasks; task.name={cfg.task.name!r} "
+                          "must open and close")
     _range(cfg, "task.lift_height", 0.0, 0.3)
     _range(cfg, "task.n_place", 1, None)
     _range(cfg, "task.zone_distance", 0.0, 0.5)
     _range(cfg, "task.top_max_tilt_deg", 0.0, 90.0)
     _range(cfg, "task.side_max_tilt_deg", 0.0, 90.0)
     _range(cfg, "task.upright_max_deg", 0.0, 90.0)
+    if cfg.task.name == "push":
+        for key, lo, hi in (("task.push_diameter", 0.005, 0.3), ("task.push_distance", 0.0, 0.5)):
+            low, high = list(OmegaConf.select(cfg, key))
+            if not lo <= low <= high <= hi:
+                raise ConfigError(f"{key}=[{low}, {high}] must be a range within [{lo}, {hi}]")
+        _range(cfg, "task.n_push", 1, None)
+        _range(cfg, "task.push_tip_deg", cfg.task.upright_max_deg, 90.0)
+        _range(cfg, "task.push_lift_limit", 0.0, 0.1)
     _range(cfg, "num_envs", 1, None)
     if cfg.demos.operator not in ("scripted", "keyboard", "spacemouse"):
         raise ConfigError(f"demos.operator={cfg.demos.operator!r}: choose scripted, keyboard or spacemouse")

@@ -33,9 +33,10 @@ class VelocityOperator(Operator):
 
     def reset(self, observation, target_pose) -> None:
         """The controller starts on the target, closed if the episode starts with the object
-        held (place), so that nothing is dropped before the person acts."""
+        held (place) or the task has no grasp (push), so nothing drops before the person acts."""
         target_pose = np.asarray(target_pose, np.float64)
-        held = bool(self.layout.unpack(np.asarray(observation))["grasped"][0] > 0.5)
+        f = self.layout.unpack(np.asarray(observation))
+        held = "grasped" not in f or bool(f["grasped"][0] > 0.5)
         self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), held)
 
     def toggle_grip(self) -> None:

@@ -133,7 +133,7 @@ def plan_episodes(cfg) -> list[tuple[str, int]]:
     if cfg.task.name == "grasp":  # half rounds up: n=1 at 0.5 is one top grasp
         n_top = math.floor(cfg.demos.n * cfg.demos.top_fraction + 0.5)
         return [("top", n_top), ("side", cfg.demos.n - n_top)]
-    return [("place", cfg.demos.n)]
+    return [(cfg.task.name, cfg.demos.n)]
 
 
 def existing_grasp_states(out: Path, metas: list[dict]) -> list[dict]:
@@ -156,7 +156,7 @@ def _record(cfg, out: Path, frontend: Frontend, progress) -> RecordStats:
     # an append continues after the dataset's last seed: no episode is recorded twice
     t0, seed = time.perf_counter(), max([int(cfg.seed) * 100_000] + [int(m["seed"]) for m in metas])
     for kind, target in plan_episodes(cfg):
-        have = sum(_counts(m) and (m.get("grasp_type") or "place") == kind for m in metas)
+        have = sum(_counts(m) and (m.get("grasp_type") or task) == kind for m in metas)
         stats.existing[kind] = have
         wanted = target - have
         if wanted <= 0 or stats.stopped:

@@ -16,11 +16,13 @@ import numpy as np
 from vdemo import geometry as geo
 from vdemo.collectors.teleop import ControllerState, Operator
 from vdemo.config import OperatorStyle
-from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+from vdemo.envs.observations import LAYOUTS
 
 DOWN_QUAT = np.array([1.0, 0.0, 0.0, 0.0])
 MIN_SIDE_HEIGHT = 0.03  # keeps the palm clear of the table in a side grasp
 MIN_TOP_HEIGHT = 0.022  # pad half-length plus a little: fingertips clear the table
+PUSH_HEIGHT = (0.03, 0.05)  # the closed pads' centre: fingertips 1 cm over the table, under the top
+PAD_LEAD = 0.011  # the closed pads' half width: their leading edge ahead of the end effector
 
 
 @dataclass
@@ -35,10 +37,10 @@ class Waypoint:
 
 class ScriptedOperator(Operator):
     def __init__(self, task: str, style: OperatorStyle | None = None, seed: int = 0):
-        if task not in ("grasp", "place"):
+        if task not in LAYOUTS:
             raise ValueError(f"scripted operator: unknown task {task!r}")
         self.task = task
-        self.layout = GRASP_LAYOUT if task == "grasp" else PLACE_LAYOUT
+        self.layout = LAYOUTS[task]
         self.style = style or OperatorStyle()
         self.rng = np.random.default_rng(seed)
         self.plan: list[Waypoint] = []
@@ -94,12 +96,33 @@ class ScriptedOperator(Operator):
             Waypoint(zone + offset + np.array([0, 0, 0.002]), quat, True, terminal=True),
         ]
 
+    def _push_plan(self, f: dict) -> list[Waypoint]:
+        """Closed hand behind the object, the pads' edge leading, then straight through to
+        where the object's centre is on the zone."""
+        corners = f["corners_rel_ee"].reshape(8, 3) + f["ee_pos"]
+        centre, top = corners[:, :2].mean(axis=0), corners[:, 2].max()
+        radius = float(np.linalg.norm(corners[0, :2] - centre)) / np.sqrt(2)
+        to_zone = f["zone_pos"][:2] - centre
+        u = to_zone / max(float(np.linalg.norm(to_zone)), 1e-9)
+        # the gripper's y axis (the pads' width) along the push: the palm's short side leads
+        quat = geo.axis_angle_quat([0, 0, 1], float(np.arctan2(u[1], u[0])) - np.pi / 2)
+        z = float(np.clip(0.4 * top, *PUSH_HEIGHT))
+        behind = centre - u * (radius + PAD_LEAD + 0.03)
+        end = f["zone_pos"][:2] - u * (radius + PAD_LEAD)
+        return [
+            Waypoint(np.array([*behind, max(top + 0.03, f["ee_pos"][2])]), quat, True, tol=0.01),
+            Waypoint(np.array([*behind, z]), quat, True, tol=0.004),
+            Waypoint(np.array([*end, z]), quat, True, terminal=True),
+        ]
+
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
         f = self.layout.unpack(np.asarray(observation, np.float64))
         target_pose = np.asarray(target_pose, np.float64)
-        self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), self.task == "place")
-        self.plan = self._grasp_plan(f) if self.task == "grasp" else self._place_plan(f, target_pose[3:7])
+        self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), self.task != "grasp")
+        plans = {"grasp": lambda: self._grasp_plan(f), "place": lambda: self._place_plan(f, target_pose[3:7]),
+                 "push": lambda: self._push_plan(f)}
+        self.plan = plans[self.task]()
         self.index, self.pause, self.held = 0, 0, 0
 
     def __call__(self, observation, target_pose) -> ControllerState:

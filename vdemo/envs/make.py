@@ -21,10 +21,11 @@ from vdemo.config import ConfigError, validate
 from vdemo.envs.grasp import GraspTask
 from vdemo.envs.physics import TrainingPhysics
 from vdemo.envs.place import PlaceTask
+from vdemo.envs.push import PushTask
 from vdemo.envs.scene import build_training_scene
 from vdemo.envs.vec_env import VdemoVecEnv, make_specs
 
-TASKS = {"grasp": GraspTask, "place": PlaceTask}
+TASKS = {"grasp": GraspTask, "place": PlaceTask, "push": PushTask}
 
 
 class TerminationFirstEnvironment(control.Environment):

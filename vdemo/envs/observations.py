@@ -99,7 +99,24 @@ PLACE_LAYOUT = Layout(
     ),
 )
 
-LAYOUTS = {"grasp": GRASP_LAYOUT, "place": PLACE_LAYOUT}
+# push: no grasp to report; the object's box is seen from the hand (as in grasp), the zone as in place
+PUSH_LAYOUT = Layout(
+    "push",
+    (
+        ("corners_rel_ee", 24),
+        ("base_to_zone", 3),
+        ("object_quat", 4),
+        ("object_linvel", 3),
+        ("object_angvel", 3),
+        ("zone_pos", 3),
+        ("ee_pos", 3),
+        ("gripper_quat", 4),
+        ("gripper_linvel", 3),
+        ("gripper_angvel", 3),
+    ),
+)
+
+LAYOUTS = {"grasp": GRASP_LAYOUT, "place": PLACE_LAYOUT, "push": PUSH_LAYOUT}
 
 # The action both worlds take: dP (3) + dq (4) as one continuous "move", and the grip C. The
 # policy writes them under these TensorDict keys; the env action is their concatenation.
@@ -140,6 +157,10 @@ def observation_fields(layout: Layout, *, corners, object_pos, object_quat, obje
                       grasp_type=grasp_type_one_hot(grasp_type))
     elif layout.name == "place":
         fields.update(corners=corners.reshape(-1), base_to_zone=base_to_zone(corners, zone), zone_pos=zone)
+    elif layout.name == "push":
+        fields.update(corners_rel_ee=(corners - ee_pos).reshape(-1), base_to_zone=base_to_zone(corners, zone),
+                      zone_pos=zone)
+        del fields["grasped"]
     else:
         raise KeyError(f"no observation fields for layout {layout.name!r}")
     return fields

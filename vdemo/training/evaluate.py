@@ -32,7 +32,7 @@ def t_interval(rates: list[float], confidence: float = 0.95) -> tuple[float, flo
 
 
 def evaluate(policy, cfg, episodes: int, seeds: int, grasp_states=None, first_seed: int = 0) -> dict:
-    kinds = list(cfg.task.grasp_types) if cfg.task.name == "grasp" else ["place"]
+    kinds = list(cfg.task.grasp_types) if cfg.task.name == "grasp" else [cfg.task.name]
     report = {}
     for kind in kinds:
         sub = with_task(cfg, grasp_types=[kind]) if cfg.task.name == "grasp" else cfg
