@@ -216,3 +216,15 @@ def test_the_person_frontend_follows_each_env_and_turns_keys_into_decisions(tmp_
     closing = FakeWindow({}, close_at=5)
     stats = record(cfg, frontend=PersonFrontend(cfg, window=closing))
     assert stats.stopped and stats.attempts == {"top": 0} and not (tmp_path / "e").exists()
+
+
+def test_pause_stops_the_episode_clock_until_resumed(tmp_path):
+    from vdemo.collectors.demos import DemoDataset
+    from vdemo.collectors.teleop_session import PersonFrontend
+
+    cfg = load_config(["task=grasp", "demos.operator=keyboard", "demos.n=1", "demos.top_fraction=1.0",
+                       f"demos.out={tmp_path / 'd'}", "demos.teleop.real_time=false", "demos.teleop.banner_seconds=0"])
+    window = FakeWindow({3: ["P"], 8: ["P"], 12: ["ENTER"]})  # frame 1 is the reset's, then one per step
+    record(cfg, frontend=PersonFrontend(cfg, window=window))
+    assert DemoDataset(tmp_path / "d").meta(0)["steps"] == 6  # 11 frames drawn, 5 of them paused
+    assert sum("PAUSED" in o.banner for o in window.overlays) == 5
