@@ -55,7 +55,7 @@ def main(argv: list[str]) -> None:
     if not any(a.startswith("task=") for a in overrides):
         overrides = ["task=grasp", "stage=fixed_height", *overrides]
     local = load_config([*overrides, "collector=local"])
-    ray_cfg = load_config([*overrides, "collector=ray", f"collector.ray.collectors={actors}"])
+    ray_cfg = load_config([*overrides, "collector=ray", f"collector.ray.collectors={actors}", "collector.workers=1"])
     validate(local)
     validate(ray_cfg)
     logging.getLogger("torchrl").setLevel(logging.WARNING)
