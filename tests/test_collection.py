@@ -25,6 +25,14 @@ def _log_prob_gap(agent, batch) -> float:
     return max(float((s - now[k]).abs().max()) for s, k in zip(stored, keys, strict=True))
 
 
+def _update(agent) -> None:
+    """What an update does to the policy: new weights, new normaliser statistics."""
+    with torch.no_grad():
+        for p in agent.policy_params():
+            p.add_(0.3 * torch.randn_like(p))
+        agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
+
+
 def test_workers_collect_with_the_weights_of_the_last_update():
     cfg = load_config(WORKERS)
     agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
@@ -32,10 +40,7 @@ def test_workers_collect_with_the_weights_of_the_last_update():
     batches = iter(collector)
     try:
         assert _log_prob_gap(agent, next(batches)) < 1e-4
-        with torch.no_grad():  # what an update does: new weights, new normaliser statistics
-            for p in agent.policy_params():
-                p.add_(0.3 * torch.randn_like(p))
-            agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
+        _update(agent)
         assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
         sync_weights(collector)
         assert _log_prob_gap(agent, next(batches)) < 1e-4
@@ -117,10 +122,7 @@ def test_ray_collectors_send_their_frames_and_take_the_weights_of_the_last_updat
         first = next(batches)
         assert first.shape == (4, 16)  # 2 remote collectors x 2 envs, 16 steps each: 64 frames
         assert _log_prob_gap(agent, first) < 1e-4
-        with torch.no_grad():
-            for p in agent.policy_params():
-                p.add_(0.3 * torch.randn_like(p))
-            agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
+        _update(agent)
         assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
         sync_weights(collector)
         assert _log_prob_gap(agent, next(batches)) < 1e-4

@@ -46,6 +46,19 @@ def xdotool(env, *args, timeout=60) -> str:
                           check=True).stdout.strip()
 
 
+def start_recorder(env, overrides, out: Path, tmp: Path) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "scripts/record_demos.py", *overrides, f"demos.out={out}",
+                             f"hydra.run.dir={tmp / 'hydra'}"], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def focus_window(env, proc) -> str:
+    """The recorder's window, focused as a person's click would."""
+    window = find_window(env, proc, "vdemo teleoperation")
+    xdotool(env, "windowfocus", "--sync", window)
+    return window
+
+
 def find_window(env, proc, name: str, timeout: float = 60) -> str:
     """The window's id once it is mapped (a search can fail while GLFW makes its helper windows)."""
     until = time.monotonic() + timeout
@@ -100,12 +113,9 @@ def test_a_person_discards_redoes_grasps_and_closes_the_window(display, tmp_path
 
     out = tmp_path / "demos"
     env = dict(os.environ, DISPLAY=display)
-    proc = subprocess.Popen([sys.executable, "scripts/record_demos.py", *OVERRIDES, f"demos.out={out}",
-                             f"hydra.run.dir={tmp_path / 'hydra'}"], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = start_recorder(env, OVERRIDES, out, tmp_path)
     try:
-        window = find_window(env, proc, "vdemo teleoperation")
-        xdotool(env, "windowfocus", "--sync", window)
+        window = focus_window(env, proc)
         hold(env, "d", 0.5)  # episode 1 (seed 1): move, then discard it
         xdotool(env, "key", "BackSpace")
         time.sleep(1.0)
@@ -147,12 +157,9 @@ def test_a_person_records_a_side_grasp_by_holding_keys(display, tmp_path):
     out = tmp_path / "demos"
     env = dict(os.environ, DISPLAY=display)
     side = [o.replace("demos.n=2", "demos.n=1").replace("top_fraction=1.0", "top_fraction=0.0") for o in OVERRIDES]
-    proc = subprocess.Popen([sys.executable, "scripts/record_demos.py", *side, f"demos.out={out}",
-                             f"hydra.run.dir={tmp_path / 'hydra'}"], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = start_recorder(env, side, out, tmp_path)
     try:
-        window = find_window(env, proc, "vdemo teleoperation")
-        xdotool(env, "windowfocus", "--sync", window)
+        focus_window(env, proc)
         hold(env, "z", 4.0)  # roll ~80 degrees: the fingers point along +y
         hold(env, "d", 0.8)  # at 5 mm a decision: back 8 cm in -y, down 16 cm, in 8 cm to the cylinder
         hold(env, "f", 1.6)
