@@ -33,19 +33,27 @@ def _update(agent) -> None:
         agent.norm.update(torch.randn(100, agent.obs_size) * 3.0)
 
 
-def test_workers_collect_with_the_weights_of_the_last_update():
-    cfg = load_config(WORKERS)
-    agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
-    collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=-1, seed=0)
+def _assert_synced_only_after_sync(collector, agent):
+    """Three batches: with the first weights, after an update before the sync (the old
+    policy), after the sync (the new one). Returns the first batch; shuts the collector down."""
     batches = iter(collector)
     try:
-        assert _log_prob_gap(agent, next(batches)) < 1e-4
+        first = next(batches)
+        assert _log_prob_gap(agent, first) < 1e-4
         _update(agent)
         assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
         sync_weights(collector)
         assert _log_prob_gap(agent, next(batches)) < 1e-4
+        return first
     finally:
         collector.shutdown()
+
+
+def test_workers_collect_with_the_weights_of_the_last_update():
+    cfg = load_config(WORKERS)
+    agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
+    collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=-1, seed=0)
+    _assert_synced_only_after_sync(collector, agent)
 
 
 def test_workers_draw_the_lessons_object_heights():
@@ -117,17 +125,8 @@ def test_ray_collectors_send_their_frames_and_take_the_weights_of_the_last_updat
     cfg = load_config(RAY)
     agent = Agent(LAYOUTS["grasp"].size, cfg.algo)
     collector = make_collector(cfg, agent.actor, frames_per_batch=64, total_frames=3 * 64, seed=0)
-    batches = iter(collector)
-    try:
-        first = next(batches)
-        assert first.shape == (4, 16)  # 2 remote collectors x 2 envs, 16 steps each: 64 frames
-        assert _log_prob_gap(agent, first) < 1e-4
-        _update(agent)
-        assert _log_prob_gap(agent, next(batches)) > 0.1  # not yet synced: the old policy
-        sync_weights(collector)
-        assert _log_prob_gap(agent, next(batches)) < 1e-4
-    finally:
-        collector.shutdown()
+    first = _assert_synced_only_after_sync(collector, agent)
+    assert first.shape == (4, 16)  # 2 remote collectors x 2 envs, 16 steps each: 64 frames
 
 
 @pytest.mark.slow
