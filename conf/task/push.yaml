@@ -16,3 +16,10 @@ reward_push: 0.1
 push_shaping: 5.0
 push_tip_deg: 30.0
 push_lift_limit: 0.01
+# Trained from scratch on random heights (no grasp stage to start from).
+stage_phases:
+  random_height:
+    - {name: ppo_gail_bc, frames: 20000000, lr: 2.5e-4, gail: true, bc: true}
+    - {name: ppo_gail_bc_2, frames: 20000000, lr: 1.0e-4, gail: true, bc: true}
+stage_init_from:
+  random_height: null
