@@ -25,7 +25,7 @@ import torch
 from vdemo.cli import run_cli
 from vdemo.config import ConfigError, load_config, validate
 from vdemo.envs.make import raw_physics_rate
-from vdemo.training.trainer import train
+from vdemo.training.trainer import train, update_dtype
 
 
 def _mean(rows, key: str) -> float:
@@ -67,7 +67,7 @@ def main(argv: list[str]) -> None:
     fps = frames / seconds
     print(f"config: task={cfg.task.name} stage={cfg.stage.name} preset={cfg.preset.name}, "
           f"{cfg.collector.num_envs} envs, {cfg.collector.frames_per_batch} frames per batch, torch threads "
-          f"{torch.get_num_threads()}")
+          f"{torch.get_num_threads()}, update in {update_dtype(cfg.algo.update_dtype)} (algo.update_dtype={cfg.algo.update_dtype})")
     print(f"training: {frames} frames in {seconds:.1f} s over {len(rows)} updates = {fps:,.0f} frames/s "
           f"(collection {_mean(rows, 'collect_fps'):,.0f} frames/s, update {_mean(rows, 'update_fps'):,.0f} frames/s)")
     print(f"raw MuJoCo physics: {raw:,.0f} steps/s on one core; {per_decision} steps per decision; {cores} cores")

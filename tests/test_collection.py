@@ -9,7 +9,7 @@ from vdemo.config import ConfigError, load_config, validate
 from vdemo.envs.observations import LAYOUTS
 from vdemo.training.agent import Agent
 from vdemo.training.collection import collector_seed, make_collector, sync_weights
-from vdemo.training.trainer import train
+from vdemo.training.trainer import train, update_dtype
 
 WORKERS = ["task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false", "collector.workers=2"]
 
@@ -95,6 +95,17 @@ def test_collector_seeds_differ_by_update():
 def test_bad_collection_settings_fail_naming_the_key(override, key):
     with pytest.raises(ConfigError, match=key):
         validate(load_config(["task=grasp", *override]))
+
+
+@pytest.mark.parametrize("amx, avx512_bf16, expected", [
+    (True, False, "bfloat16"), (False, True, "bfloat16"), (False, False, "float32")])
+def test_the_default_update_dtype_is_bfloat16_only_on_cpus_that_multiply_it_natively(monkeypatch, amx, avx512_bf16,
+                                                                                     expected):
+    monkeypatch.setattr(torch.cpu, "_is_amx_tile_supported", lambda: amx)
+    monkeypatch.setattr(torch.cpu, "_is_avx512_bf16_supported", lambda: avx512_bf16)
+    assert load_config(["task=grasp"]).algo.update_dtype == "auto"
+    assert update_dtype("auto") == expected
+    assert update_dtype("bfloat16") == "bfloat16" and update_dtype("float32") == "float32"
 
 
 RAY = ["task=grasp", "stage=fixed_height", "preset=tiny", "logger.progress=false", "collector=ray"]

@@ -18,7 +18,7 @@ from vdemo.recipe_config import RecipeConfig
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place", "push")
 GRASP_TYPES = ("top", "side")
-UPDATE_DTYPES = ("float32", "bfloat16")
+UPDATE_DTYPES = ("auto", "float32", "bfloat16")
 
 
 def repo_path(path: str | Path) -> Path:

@@ -13,6 +13,6 @@ collector:
   workers: 2
   frames_per_batch: 16000
 algo:
-  update_dtype: bfloat16
+  update_dtype: auto      # bfloat16 on a CPU with AMX or AVX-512 BF16, float32 elsewhere
   ppo: {init_log_std: -1.0}
   bc: {strength: 1.0}

@@ -244,8 +244,17 @@ def discriminator_step(agent: Agent, losses, mb, demos) -> tuple[float, float]:
 def update_autocast(algo) -> torch.autocast:
     """The context of PPO's and BC's passes (``algo.update_dtype``); the networks return
     float32, so losses, log-probabilities and ratios stay float32."""
-    dtype = getattr(torch, algo.update_dtype)
+    dtype = getattr(torch, update_dtype(algo.update_dtype))
     return torch.autocast("cpu", dtype=dtype, enabled=dtype != torch.float32)
+
+
+def update_dtype(name: str) -> str:
+    """``auto``: bfloat16 where the CPU multiplies it natively (AMX or AVX-512 BF16), float32
+    elsewhere: emulated, bfloat16 made a PPO minibatch ~20x slower on an AVX2-only EPYC
+    (1.8 s against 90 ms, forward and backward of the 3 x 512 actor on 1,000 rows)."""
+    if name != "auto":
+        return name
+    return "bfloat16" if torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported() else "float32"
 
 
 def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float, autocast) -> float:
