@@ -3,12 +3,15 @@ defaults:
   - deploy_schema
   - robot: panda
   - workspace: table
-  - task: pick_and_place      # pick_and_place | clear_and_place (its HTN domain)
+  - task: pick_and_place      # pick_and_place | clear_and_place | arrange (its HTN domain)
   - _self_
 
 object: cylinder              # cylinder | cube | wine_glass | water_bottle (pick_and_place)
 mode: top                     # top | lat
 obstacles: 3                  # clear_and_place
+wide_obstacles: 0             # clear_and_place: of the obstacles, those too wide to grasp (pushed aside)
+arranged: 3                   # arrange: objects pushed into a row of target cells
+wide_object: wide_cylinder    # the object config of those too wide to grasp
 seed: 0
 render: false
 out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)

@@ -70,7 +70,7 @@ def test_the_planner_and_the_deployment_sample_one_table():
         plan_cfg = compose_plan_config([f"domain={task}", "seed=3", *extra])
         setup = setup_from_config(plan_cfg, build_domain(plan_cfg.domain, plan_cfg.skills)[0])
         dcfg = compose_deploy_config([f"task={task}", "seed=3", "object=cube", "obstacles=4"])
-        layout, box_xy, grid = sample_layout(dcfg, np.random.default_rng(3))
+        layout, box_xy, grid, _ = sample_layout(dcfg, np.random.default_rng(3))
         deployed = sorted(grid.symbol(*grid.index(*xy)) for _, xy in layout.values())
         assert deployed == sorted(setup.abstraction.cells.values()) and len(deployed) == (1 if task == "pick_and_place" else 5)
         assert setup.abstraction.locations["box"] == tuple(box_xy)

@@ -20,7 +20,7 @@ from vdemo.object_config import object_names
 from vdemo.robot_config import RobotConfig, register_robot_config, validate_robot
 
 MODES = ("top", "lat")  # pick-and-place grasp modes as the paper names them
-DEPLOY_TASKS = ("pick_and_place", "clear_and_place")
+DEPLOY_TASKS = ("pick_and_place", "clear_and_place", "arrange")
 POLICIES = ("skills", "scripted")
 
 
@@ -129,6 +129,9 @@ class DeployConfig:
     object: str = MISSING
     mode: str = MISSING
     obstacles: int = MISSING
+    wide_obstacles: int = MISSING
+    arranged: int = MISSING
+    wide_object: str = MISSING
     seed: int = MISSING
     render: bool = MISSING
     out: str | None = MISSING
@@ -242,7 +245,10 @@ def validate_deploy(cfg: DictConfig) -> None:
     _one_of(cfg, "task.name", DEPLOY_TASKS)
     _one_of(cfg, "object", object_names())
     _one_of(cfg, "mode", MODES)
-    _at_least(cfg, 0, "obstacles")
+    _at_least(cfg, 0, "obstacles", "wide_obstacles")
+    _at_least(cfg, 1, "arranged")
+    _check(cfg, "wide_obstacles", lambda v: v <= cfg.obstacles, f"is more than obstacles={cfg.obstacles}")
+    _one_of(cfg, "wide_object", object_names())
     _one_of(cfg, "policy", POLICIES)
     validate_robot(cfg.robot)
     validate_runtime(cfg)

@@ -16,6 +16,7 @@ predicates:
   next_blocker: [item, direction, item]
   after: [item, direction, item, item]
   drop_zone: [location]
+  push_out: [item, direction, item, location]   # pushing the blocker there clears the side
 tasks:
   clear_and_place: {obj: item, loc: location}
   get: {obj: item, dir: direction}
@@ -23,6 +24,7 @@ tasks:
   advance: {obj: item, dir: direction, b: item}
   remove: {ob: item}
   drop: {ob: item}
+  shove: {ob: item, loc: location}
 operators:                # symbolic bookkeeping, no motion
   unblock:
     parameters: {obj: item, dir: direction, b: item}
@@ -71,6 +73,16 @@ methods:
     parameters: {obj: item, dir: direction, ob: item}
     precondition: ["next_blocker(?obj, ?dir, ?ob)", "movable(?ob)"]
     subtasks: ["remove(?ob)", "advance(?obj, ?dir, ?ob)", "clear(?obj, ?dir)"]
+  m_clear_push:                 # a blocker too wide to grasp is pushed out of the corridor
+    task: "clear(?obj, ?dir)"
+    parameters: {obj: item, dir: direction, ob: item, l: location}
+    precondition: ["next_blocker(?obj, ?dir, ?ob)", "pushable(?ob)", "push_out(?obj, ?dir, ?ob, ?l)"]
+    subtasks: ["shove(?ob, ?l)", "advance(?obj, ?dir, ?ob)", "clear(?obj, ?dir)"]
+  m_shove:
+    task: "shove(?ob, ?loc)"
+    parameters: {ob: item, loc: location, loc1: location, from: location}
+    precondition: ["at(robot, ?loc1)", "at(?ob, ?from)"]
+    subtasks: ["move(?loc1, ?from)", "push(?ob, ?from, ?loc)"]
   m_advance:
     task: "advance(?obj, ?dir, ?b)"
     parameters: {obj: item, dir: direction, b: item}

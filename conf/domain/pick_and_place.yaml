@@ -31,6 +31,9 @@ predicates:               # predicate: argument types
   front_of: [location, location]
   left_of: [location, location]
   right_of: [location, location]
+  graspable: [item]       # no wider than the grasp skill's hand opens in training
+  pushable: [item]        # too wide to grasp, and of the widths the push skill learned
+  push_to: [item, location]  # a trained push distance away, its path free
 tasks:                    # compound task: typed parameters
   pick_and_place: {obj: item, mode: grasp_mode, loc: location}
   take: {obj: item, mode: grasp_mode}
@@ -49,17 +52,17 @@ methods:                  # tried in this order
   m_take_left:
     task: "take(?obj, ?mode)"
     parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, lside: location}
-    precondition: ["?mode = lat", "movable(?obj)", "left_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "left_of(?loc2, ?lside)"]
+    precondition: ["?mode = lat", "movable(?obj)", "graspable(?obj)", "left_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "left_of(?loc2, ?lside)"]
     subtasks: ["move(?loc1, ?lside)", "pickUp(side, ?obj)"]
   m_take_right:
     task: "take(?obj, ?mode)"
     parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, rside: location}
-    precondition: ["?mode = lat", "movable(?obj)", "right_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "right_of(?loc2, ?rside)"]
+    precondition: ["?mode = lat", "movable(?obj)", "graspable(?obj)", "right_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "right_of(?loc2, ?rside)"]
     subtasks: ["move(?loc1, ?rside)", "pickUp(side, ?obj)"]
   m_take_top:
     task: "take(?obj, ?mode)"
     parameters: {obj: item, mode: grasp_mode, loc1: location, loc2: location, fside: location}
-    precondition: ["?mode = top", "movable(?obj)", "front_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "front_of(?loc2, ?fside)"]
+    precondition: ["?mode = top", "movable(?obj)", "graspable(?obj)", "front_free(?obj)", "at(robot, ?loc1)", "at(?obj, ?loc2)", "front_of(?loc2, ?fside)"]
     subtasks: ["move(?loc1, ?fside)", "pickUp(top, ?obj)"]
   m_leave:
     task: "leave(?obj, ?loc)"

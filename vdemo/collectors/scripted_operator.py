@@ -17,12 +17,15 @@ from vdemo import geometry as geo
 from vdemo.collectors.teleop import ControllerState, Operator
 from vdemo.config import OperatorStyle
 from vdemo.envs.observations import LAYOUTS
+from vdemo.robots.floating_gripper import PAD_HALF
 
 DOWN_QUAT = np.array([1.0, 0.0, 0.0, 0.0])
 MIN_SIDE_HEIGHT = 0.03  # keeps the palm clear of the table in a side grasp
 MIN_TOP_HEIGHT = 0.022  # pad half-length plus a little: fingertips clear the table
 PUSH_HEIGHT = (0.03, 0.05)  # the closed pads' centre: fingertips 1 cm over the table, under the top
-PAD_LEAD = 0.011  # the closed pads' half width: their leading edge ahead of the end effector
+PUSH_LEAD = PAD_HALF[1]  # pushing, the closed pads' edge is this far ahead of the end effector
+PUSH_DEPTH = 0.01  # m the pushing target lies inside the object: a steady push
+PUSH_DONE = 0.008  # m from the zone's centre the push stops (an arm's hand trails its target)
 
 
 @dataclass
@@ -104,16 +107,40 @@ class ScriptedOperator(Operator):
         radius = float(np.linalg.norm(corners[0, :2] - centre)) / np.sqrt(2)
         to_zone = f["zone_pos"][:2] - centre
         u = to_zone / max(float(np.linalg.norm(to_zone)), 1e-9)
-        # the gripper's y axis (the pads' width) along the push: the palm's short side leads
-        quat = geo.axis_angle_quat([0, 0, 1], float(np.arctan2(u[1], u[0])) - np.pi / 2)
+        # the pads' width (the y axis) along the push: the closed pads' edges and the palm's
+        # long side lead, a broad face that keeps a cylinder in front of the hand (with the
+        # closing axis along the push, the palm's end struck tall objects high: 10 of 100 tipped)
+        quat = _push_quat(u)
         z = float(np.clip(0.4 * top, *PUSH_HEIGHT))
-        behind = centre - u * (radius + PAD_LEAD + 0.03)
-        end = f["zone_pos"][:2] - u * (radius + PAD_LEAD)
+        behind = centre - u * (radius + PUSH_LEAD + 0.03)
+        end = f["zone_pos"][:2] - u * (radius + PUSH_LEAD)
         return [
             Waypoint(np.array([*behind, max(top + 0.03, f["ee_pos"][2])]), quat, True, tol=0.01),
             Waypoint(np.array([*behind, z]), quat, True, tol=0.004),
             Waypoint(np.array([*end, z]), quat, True, terminal=True),
         ]
+
+    def _push_contact(self, f: dict, wp: Waypoint) -> Waypoint:
+        """The push phase, closed loop: the pads' edge a little into the object on the far
+        side from the zone, so the object moves toward the zone wherever it has slid along
+        the hand; once the object's centre is on the zone, the hand backs off so that an
+        object leaning on it stands up again."""
+        corners = f["corners_rel_ee"].reshape(8, 3) + f["ee_pos"]
+        centre = corners[:, :2].mean(axis=0)
+        radius = float(np.linalg.norm(corners[0, :2] - centre)) / np.sqrt(2)
+        to_zone = f["zone_pos"][:2] - centre
+        dist = float(np.linalg.norm(to_zone))
+        if self.push_start is None:
+            self.push_start = to_zone / max(dist, 1e-9)
+        passed = float(to_zone @ self.push_start) <= 0.0  # overshot the zone: a push cannot pull back
+        if dist < PUSH_DONE or passed or self.pushed:
+            self.pushed = True
+            back = self.push_centre - self.push_u * (radius + PUSH_LEAD + PUSH_DEPTH)
+            return Waypoint(np.array([*back, wp.pos[2]]), wp.quat, True, terminal=True)
+        u = to_zone / dist
+        self.push_u, self.push_centre = u, centre
+        contact = centre - u * (radius + PUSH_LEAD - min(PUSH_DEPTH, dist))
+        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u), True, terminal=True)
 
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
@@ -124,10 +151,14 @@ class ScriptedOperator(Operator):
                  "push": lambda: self._push_plan(f)}
         self.plan = plans[self.task]()
         self.index, self.pause, self.held = 0, 0, 0
+        self.pushed = False  # push: the object has reached the zone (the hand backs off)
+        self.push_u = self.push_centre = self.push_start = None
 
     def __call__(self, observation, target_pose) -> ControllerState:
         f = self.layout.unpack(np.asarray(observation, np.float64))
         wp = self.plan[self.index]
+        if self.task == "push" and wp.terminal:
+            wp = self._push_contact(f, wp)
         st = self.style
         if self.pause > 0:
             self.pause -= 1
@@ -151,3 +182,8 @@ class ScriptedOperator(Operator):
         if reached and not wp.terminal:
             self.index += 1
         return self.ctrl
+
+
+def _push_quat(u: np.ndarray) -> np.ndarray:
+    """The hand pointing down with its y axis along the push direction ``u`` (xy)."""
+    return geo.axis_angle_quat([0, 0, 1], float(np.arctan2(u[1], u[0])) - np.pi / 2)

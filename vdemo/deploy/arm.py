@@ -211,12 +211,8 @@ class Robot:
                                     [-np.inf, np.inf])
         self.velocity_feedforward = False
         self._q_from = None  # the servo targets before the last IK solve
-        approach, closing = np.asarray(rcfg.approach_axis, float), np.asarray(rcfg.closing_axis, float)
-        # training gripper base axes in ee_body coordinates: x = closing, z = -approach
-        z = -approach / np.linalg.norm(approach)
-        x = closing / np.linalg.norm(closing)
-        self._R_body_train = np.stack([x, np.cross(z, x), z], axis=1)
-        self.hand_half_extents, self.tip_reach = self._hand_extents()
+        self._R_body_train = body_train_rotation(rcfg)
+        self.hand_half_extents, self.tip_reach = hand_extents(rcfg, self.ik_model)
 
     def _id(self, kind, name, field, table=None):
         i = mujoco.mj_name2id(self.model, kind, name)
@@ -235,37 +231,6 @@ class Robot:
             raise RobotConfigError(f"robot {self.cfg.name}: finger_pads: no geom {which}* in {pad_cfg.body}")
         return geoms
 
-    def _hand_extents(self) -> tuple[tuple[float, float], float]:
-        """Half size of the open hand seen along its approach axis (along the closing axis,
-        across it), and how far its fingertips reach beyond the EE site along that axis; over
-        the collision geoms of ee_body and its children at the home key."""
-        m = self.ik_model
-        d = mujoco.MjData(m)
-        mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, self.cfg.home_key))
-        mujoco.mj_forward(m, d)
-        hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, part(self.cfg, self.cfg.ee_body))
-        bodies = {hand}
-        for b in range(hand + 1, m.nbody):  # MuJoCo numbers a parent before its children
-            if m.body_parentid[b] in bodies:
-                bodies.add(b)
-        R = d.xmat[hand].reshape(3, 3) @ self._R_body_train  # columns: closing, across, -approach
-        pts = []
-        for g in range(m.ngeom):
-            if m.geom_bodyid[g] not in bodies or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
-                continue
-            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
-                i = m.geom_dataid[g]
-                local = m.mesh_vert[m.mesh_vertadr[i]:m.mesh_vertadr[i] + m.mesh_vertnum[i]]
-            else:  # a primitive: the cube around its bounding sphere
-                rb = m.geom_rbound[g]
-                local = np.array(np.meshgrid([-rb, rb], [-rb, rb], [-rb, rb])).reshape(3, -1).T
-            pts.append((d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T - d.xpos[hand]) @ R)
-        if not pts:
-            raise RobotConfigError(f"robot {self.cfg.name}: ee_body {self.cfg.ee_body!r} has no collision geoms")
-        pts = np.concatenate(pts)
-        ext = np.abs(pts).max(axis=0)
-        site = (d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, EE_SITE)] - d.xpos[hand]) @ R
-        return (float(ext[0]), float(ext[1])), float(site[2] - pts[:, 2].min())
 
     # ---- state -----------------------------------------------------------------------
     def reset_home(self) -> None:
@@ -389,3 +354,44 @@ class Robot:
             self.data.ctrl[self.ids.arm_actuators] = np.clip(q0 + (i + 1) / substeps * (q1 - q0) + lead, lo, hi)
             mujoco.mj_step(self.model, self.data)
         self._q_from = q1.copy()
+
+
+def hand_extents(rcfg, model=None) -> tuple[tuple[float, float], float]:
+    """Half size of the open hand seen along its approach axis (along the closing axis,
+    across it), and how far its fingertips reach beyond the EE site along that axis; over
+    the collision geoms of ee_body and its children at the home key."""
+    m = load_robot_spec(rcfg).compile() if model is None else model
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key))
+    mujoco.mj_forward(m, d)
+    hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, part(rcfg, rcfg.ee_body))
+    bodies = {hand}
+    for b in range(hand + 1, m.nbody):  # MuJoCo numbers a parent before its children
+        if m.body_parentid[b] in bodies:
+            bodies.add(b)
+    R = d.xmat[hand].reshape(3, 3) @ body_train_rotation(rcfg)  # columns: closing, across, -approach
+    pts = []
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] not in bodies or (m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0):
+            continue
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+            i = m.geom_dataid[g]
+            local = m.mesh_vert[m.mesh_vertadr[i]:m.mesh_vertadr[i] + m.mesh_vertnum[i]]
+        else:  # a primitive: the cube around its bounding sphere
+            rb = m.geom_rbound[g]
+            local = np.array(np.meshgrid([-rb, rb], [-rb, rb], [-rb, rb])).reshape(3, -1).T
+        pts.append((d.geom_xpos[g] + local @ d.geom_xmat[g].reshape(3, 3).T - d.xpos[hand]) @ R)
+    if not pts:
+        raise RobotConfigError(f"robot {rcfg.name}: ee_body {rcfg.ee_body!r} has no collision geoms")
+    pts = np.concatenate(pts)
+    ext = np.abs(pts).max(axis=0)
+    site = (d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, EE_SITE)] - d.xpos[hand]) @ R
+    return (float(ext[0]), float(ext[1])), float(site[2] - pts[:, 2].min())
+
+
+def body_train_rotation(rcfg) -> np.ndarray:
+    """The training gripper's base axes in ee_body coordinates: x = closing, z = -approach."""
+    approach, closing = np.asarray(rcfg.approach_axis, float), np.asarray(rcfg.closing_axis, float)
+    z = -approach / np.linalg.norm(approach)
+    x = closing / np.linalg.norm(closing)
+    return np.stack([x, np.cross(z, x), z], axis=1)

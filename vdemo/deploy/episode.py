@@ -8,14 +8,16 @@ import numpy as np
 
 from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
-from vdemo.deploy.arm import Robot
+from vdemo.deploy.arm import Robot, hand_extents
+from vdemo.config import ConfigError
 from vdemo.deploy.objects import sample_object
+from vdemo.object_config import object_config
 from vdemo.deploy.runtime import Runtime
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.planning.abstraction import BOX, Grid
-from vdemo.planning.problems import clear_and_place_scene, pick_and_place_scene
+from vdemo.planning.problems import arrange_scene, clear_and_place_scene, pick_and_place_scene
 from vdemo.skills.policy import SkillController
-from vdemo.skills.repository import domain_and_repository
+from vdemo.skills.repository import domain_and_repository, scene_reach
 
 
 class ScriptedStandIn:
@@ -33,7 +35,7 @@ class ScriptedStandIn:
         return controller_to_action(self.op(observation, target_pose), target_pose, self.max_t, self.max_r)
 
 
-STAND_IN_TASKS = {"grasp": "grasp", "place": "place"}  # observation layout -> the scripted operator's task
+STAND_IN_TASKS = {"grasp": "grasp", "place": "place", "push": "push"}  # observation layout -> the scripted operator's task
 
 
 def make_policies(dcfg, seed: int, repository=None) -> dict:
@@ -55,23 +57,47 @@ def make_policies(dcfg, seed: int, repository=None) -> dict:
     return policies
 
 
-def sample_layout(dcfg, rng):
-    """Object name -> (ObjectSpec, xy) and the box xy, per the task's placement rules."""
+def sample_layout(dcfg, rng, repository=None, hand_sweep: float | None = None):
+    """Object name -> (ObjectSpec, xy), the box xy, the grid and the plan's tasks, per the
+    task's placement rules. Objects too wide to grasp are ``wide_object``s."""
     ws = dcfg.workspace
     grid = Grid.from_workspace(ws)
-    if dcfg.task.name == "pick_and_place":
+    name = dcfg.task.name
+    wide = str(dcfg.wide_object)
+    if name == "pick_and_place":
         scene = pick_and_place_scene(rng, grid, str(dcfg.object), float(ws.box_spacing))
         kinds = {"target": str(dcfg.object)}
+        tasks = [("pick_and_place", "target", str(dcfg.mode), BOX)]
+    elif name == "clear_and_place":
+        scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles), wide=int(dcfg.wide_obstacles),
+                                      wide_radius=_wide_radius(wide))
+        kinds = {o.name: "water_bottle" if o.name == "bottle" else wide if o.name.startswith("wide") else "cylinder"
+                 for o in scene.objects}
+        tasks = [("clear_and_place", "bottle", BOX)]
     else:
-        scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles))
-        kinds = {o.name: "water_bottle" if o.name == "bottle" else "cylinder" for o in scene.objects}
+        repository = repository or domain_and_repository(name, dcfg.skills)[1]
+        reach = scene_reach(repository) if hand_sweep is None else scene_reach(repository, hand_sweep)
+        scene, targets = arrange_scene(rng, grid, int(dcfg.arranged), reach["push"], reach["grasp_width"],
+                                       radius=_wide_radius(wide))
+        kinds = {o.name: wide for o in scene.objects}
+        tasks = [("arrange", o, cell) for o, cell in targets]
     layout = {o.name: (sample_object(kinds[o.name], rng), (o.x, o.y)) for o in scene.objects}
-    return layout, tuple(scene.box_xy), grid
+    box_xy = scene.box_xy if scene.box_xy is not None else (grid.x[0] + 0.05, grid.y[1] + 0.15)
+    return layout, tuple(box_xy), grid, tasks
+
+
+def _wide_radius(kind: str) -> float:
+    """The largest radius an object of config ``kind`` can have: the scene keeps it apart so."""
+    cfg = object_config(kind)
+    if cfg.diameter is None:
+        raise ConfigError(f"wide_object={kind!r} has no diameter range (conf/tabletop_objects/{kind}.yaml)")
+    return float(cfg.diameter[1]) / 2
 
 
 def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     rng = np.random.default_rng(int(dcfg.seed))
-    layout, box_xy, grid = sample_layout(dcfg, rng)
+    domain, repository = domain_and_repository(dcfg.task.name, dcfg.skills)
+    layout, box_xy, grid, tasks = sample_layout(dcfg, rng, repository, hand_extents(dcfg.robot)[0][0])
     rcfg = dcfg.robot
     spec = build_tabletop(rcfg, [(n, s, xy) for n, (s, xy) in layout.items()], box_xy)
     model = spec.compile()
@@ -79,23 +105,23 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     robot = Robot(rcfg, model, data, spec)
     robot.reset_home()
     mujoco.mj_step(model, data, 50)
-    domain, repository = domain_and_repository(dcfg.task.name, dcfg.skills)
     runtime = Runtime(dcfg.runtime, robot, model, data, grid, {n: s for n, (s, _) in layout.items()}, box_xy,
                       policies or make_policies(dcfg, int(dcfg.seed), repository), on_step=on_step,
                       repository=repository, table=dcfg.workspace)
     runtime.robot_at = "home"
-    if dcfg.task.name == "pick_and_place":
-        tasks = [("pick_and_place", "target", str(dcfg.mode), BOX)]
-    else:
-        tasks = [("clear_and_place", "bottle", BOX)]
     result = runtime.execute(domain, tasks)
     final = runtime.sense()
-    target = "target" if dcfg.task.name == "pick_and_place" else "bottle"
-    in_box = ("at", target, BOX) in final.facts
+    if dcfg.task.name == "arrange":  # every object in its target cell
+        in_box = all(("at", o, cell) in final.facts for _, o, cell in tasks)
+    else:
+        in_box = ("at", tasks[0][1], BOX) in final.facts
     # obstacles the plan set out to remove (the blockers); cleared = those now off the table
     planned = {step.split(", ")[1].rstrip(")") for step in result.plan if step.startswith("pickUp(top, cyl")}
+    planned |= {step.split("(")[1].split(",")[0] for step in result.plan if step.startswith("push(wide")}
     obstacles = sorted(planned)
-    cleared = sum(("at", n, "disposal") in final.facts for n in obstacles)
+    pushed = {o.step.split("(")[1].split(",")[0] for o in result.outcomes if o.step.startswith("push(") and o.success}
+    cleared = sum(("at", n, "disposal") in final.facts or n in pushed for n in obstacles)
     return {"plan": result.plan, "outcomes": result.outcomes, "success": bool(result.success and in_box),
             "failed_operator": result.failed_operator, "replans": result.replans,
             "obstacles": len(obstacles), "obstacles_cleared": cleared, "runtime": runtime}
+

@@ -19,7 +19,7 @@ from vdemo import geometry as geo
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
-from vdemo.envs.observations import base_centre, lifted, set_down, within_zone
+from vdemo.envs.observations import UP, base_centre, lifted, set_down, within_zone
 from vdemo.planning.abstraction import (
     BOX,
     BOX_APPROACH,
@@ -33,6 +33,7 @@ from vdemo.planning.abstraction import (
 )
 from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
+from vdemo.skills.repository import scene_reach
 
 
 class ExecutionError(RuntimeError):
@@ -95,7 +96,8 @@ class Runtime:
         if self.table is None:
             raise ExecutionError("the runtime senses the scene only with the table config (Runtime(table=...))")
         scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,
-                      disposal_xy=tuple(self.table.disposal_xy), home_xy=tuple(self.table.home_xy))
+                      disposal_xy=tuple(self.table.disposal_xy), home_xy=tuple(self.table.home_xy),
+                      **scene_reach(self.repository, self.robot.hand_half_extents[0]))
         ab = abstract(scene, self.grid)
         for name, loc in placed.items():
             ab.facts.add(("at", name, loc))
@@ -211,10 +213,9 @@ class Runtime:
             fn = skill.resolve_callable()
             return lambda *args: fn(self, *args)
         run = LEARNED_RUNNERS.get(skill.observation_layout)
-        if not skill.trained or run is None or name not in self.policies:
-            why = ("is not trained" if not skill.trained else
-                   f"has observation layout {skill.observation_layout!r}, which no runner builds" if run is None else
-                   "has no policy loaded")
+        if run is None or name not in self.policies:  # an untrained skill runs only with a stand-in policy
+            why = (f"has observation layout {skill.observation_layout!r}, which no runner builds" if run is None else
+                   "is not trained" if not skill.trained else "has no policy loaded")
             raise ExecutionError(f"operator {name}: the learned skill in {skill.folder} {why}")
         params = [v.lstrip("?") for v, _ in skill.operator.parameters]
         return lambda *args: getattr(self, run)(name, **dict(zip(params, args)))
@@ -284,11 +285,13 @@ class Runtime:
         yaw = np.arctan2(pos[1], pos[0]) - np.arctan2(axis[1], axis[0])
         return geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), keep)
 
-    def _frame(self, target_xy) -> SkillFrame:
+    def _frame(self, target_xy, origin_xy=None) -> SkillFrame:
+        """The skill frame yawed with the hand, its origin midway between the hand and
+        ``target_xy`` (or at ``origin_xy``)."""
         ee = self.robot.ee_point()
         x_axis = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
         yaw = float(np.arctan2(x_axis[1], x_axis[0]))
-        return SkillFrame(0.5 * (ee[:2] + np.asarray(target_xy)), yaw)
+        return SkillFrame(0.5 * (ee[:2] + np.asarray(target_xy)) if origin_xy is None else origin_xy, yaw)
 
     def _run_policy(self, op: str, adapter: SkillAdapter, done, max_steps: int, hold_grip: bool = False):
         """Run operator ``op``'s policy until ``done`` decides or ``max_steps`` decisions pass."""
@@ -444,6 +447,50 @@ class Runtime:
             self.held = None
         return ok, reason
 
+    def run_push_skill(self, op: str, *, obj: str, loc2: str, **_):
+        """A learned skill of the push layout (``push(obj, loc1, loc2)``): slide ``obj`` with
+        the hand closed until its base centre has stayed within the skill's zone radius of
+        ``loc2``'s centre, upright, for its n_push decisions, as in training; then lift the
+        hand straight up to the approach height and open it."""
+        spec, trained = self.objects[obj], self.trained(op)
+        task = trained.task
+        zone = np.array([*self.locations[loc2], 0.0])
+        self.robot.command_gripper(True)  # the skill trained with the hand closed from the start
+        for _ in range(self.cfg.release.decisions):
+            self._decide()
+        # the skill frame's origin midway between object and zone: both lie in its training area
+        frame = self._frame(zone[:2], origin_xy=0.5 * (self.object_xyz(obj)[:2] + zone[:2]))
+        adapter = SkillAdapter(self.robot, self.model, self.data, layout="push", obj=obj, half_extents=spec.half_extents,
+                               zone_world=zone, frame=frame, max_translation=trained.env.action.max_translation,
+                               max_rotation_deg=trained.env.action.max_rotation_deg,
+                               control_timestep=trained.env.physics.control_timestep)
+        count = [0]
+
+        def done(a):
+            corners = a.corners()
+            axis = geo.quat_to_mat(a.object_state()[1])[:, 2]
+            tilt = np.rad2deg(geo.tilt_from(axis, UP))
+            inside = tilt <= task.upright_max_deg and within_zone(base_centre(corners) - a.zone, task.zone_radius)
+            count[0] = count[0] + 1 if inside else 0
+            if count[0] >= task.n_push:
+                return True, ""
+            if tilt > task.push_tip_deg:
+                return False, "tipped over"
+            if self.object_xyz(obj)[2] < geo.OFF_TABLE_Z:
+                return False, "object fell off the table"
+            if corners[:, 2].min() > task.push_lift_limit:
+                return False, "lifted"
+            return None
+
+        ok, reason = self._run_policy(op, adapter, done, int(task.max_steps), hold_grip=bool(task.hold_grip))
+        pos, _ = self.robot.site_pose()
+        self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.motion.approach_height)]), self._hand_quat())
+        self.robot.command_gripper(False)
+        for _ in range(self.cfg.release.decisions):
+            self._decide()
+        self.robot_at = loc2 if ok else self.robot_at
+        return ok, reason
+
     def _in_place_region(self, obj: str, base_to_zone: np.ndarray, zone_radius: float) -> bool:
         """``place.region=zone``: the base centre within the skill's ``zone_radius`` of the zone
         centre, as in training; ``box``: the object wholly inside the box's floor area, which is what the
@@ -526,7 +573,7 @@ class Runtime:
         return result
 
 
-LEARNED_RUNNERS = {"grasp": "run_grasp_skill", "place": "run_place_skill"}  # observation layout -> runner
+LEARNED_RUNNERS = {"grasp": "run_grasp_skill", "place": "run_place_skill", "push": "run_push_skill"}  # layout -> runner
 
 
 def _rotation_deg(q0, q1) -> float:

@@ -22,12 +22,22 @@ Rules:
 - ``left_free/right_free/front_free(o)`` hold when the side has no blocker; the blocker
   chain ``next_blocker(o, d, b)``, ``after(o, d, b, b2)`` (``none`` ends it) lets the
   clear-and-place domain remove them one by one.
+- **Grasp or push.** With ``Scene.grasp_width`` set, ``graspable(o)`` holds for objects no
+  wider than it (the width the grasp skill's hand opens in training); with ``Scene.push``
+  set, ``pushable(o)`` for the objects a push skill can slide (wider than ``grasp_width``:
+  the push skill's training objects), and ``push_to(o, l)`` for each free cell ``l`` whose
+  centre lies at a trained push distance from o, with the push's swept corridor (as wide as
+  o or the hand, whichever is wider, from behind o where the hand starts to l) free of other
+  objects. ``push_out(o, d, b, l)``:
+  pushing blocker b of side d of o to l takes it out of that side's corridor.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 DIRECTIONS = ("left", "right", "front")
 HOME, BOX, BOX_APPROACH, DISPOSAL = "home", "box", "box_approach", "disposal"
@@ -79,6 +89,16 @@ class Grid:
         return f"c{r + 1}_{c + 1}"  # ring cells (index -1) become c0_*
 
 
+@dataclass(frozen=True)
+class PushReach:
+    """What a push skill was trained on: its objects' widths and push distances (m)."""
+
+    widths: tuple[float, float]
+    distances: tuple[float, float]
+    behind: float = 0.05  # m behind the object the hand starts, beyond its radius
+    sweep: float = 0.045  # m, half the width the pushing hand sweeps (its closing axis lies across the push)
+
+
 @dataclass
 class Scene:
     objects: list[SceneObject]
@@ -88,6 +108,8 @@ class Scene:
     # the table's home and disposal points (conf/workspace); None where nothing moves there
     disposal_xy: tuple[float, float] | None = None
     home_xy: tuple[float, float] | None = None
+    grasp_width: float | None = None  # None: every object is graspable
+    push: PushReach | None = None  # None: nothing is pushable
 
 
 @dataclass
@@ -123,6 +145,8 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
             facts.add(("at", o.name, grid.symbol(*idx)))
         if o.movable:
             facts.add(("movable", o.name))
+        if scene.grasp_width is None or 2 * o.radius <= scene.grasp_width:
+            facts.add(("graspable", o.name))
     facts.add(("at", "robot", scene.robot_at))
     for r in range(-1, R + 1):
         for c in range(-1, C + 1):
@@ -147,6 +171,7 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
             facts.add(("next_blocker", o.name, d, chain[0] if chain else "none"))
             for b, b2 in zip(chain, chain[1:] + ["none"]):
                 facts.add(("after", o.name, d, b, b2))
+    facts |= push_facts(scene, grid, occupant, cell_of)
     objects = {n: "item" for n in names}
     objects.update({loc: "location" for loc in locations})
     return Abstraction(facts, objects, locations, {n: grid.symbol(*rc) for n, rc in cell_of.items()})
@@ -164,6 +189,60 @@ def blockers(rc, direction: str, occupant: dict, grid: Grid, exclude: str) -> li
         cells = [(r - i, ac + j) for i in range(depth) for j in range(-half, half + 1)]
     found = [occupant[x] for x in cells if x in occupant and occupant[x].name != exclude]
     return [o.name for o in sorted(found, key=lambda o: (o.x, o.y))]
+
+
+def push_facts(scene: Scene, grid: Grid, occupant: dict, cell_of: dict) -> set[tuple[str, ...]]:
+    """``pushable``, ``push_to`` and ``push_out`` (module docstring)."""
+    reach, facts = scene.push, set()
+    if reach is None:
+        return facts
+    for o in scene.objects:
+        width = 2 * o.radius
+        if o.name not in cell_of or not o.movable or width < reach.widths[0] or width > reach.widths[1]:
+            continue
+        if scene.grasp_width is not None and width <= scene.grasp_width:
+            continue
+        facts.add(("pushable", o.name))
+        start = cell_of[o.name]
+        others = [p for p in scene.objects if p.name != o.name and p.name in cell_of]
+        for (r, c) in ((r, c) for r in range(grid.rows) for c in range(grid.cols)):
+            if (r, c) in occupant:
+                continue
+            end = np.array(grid.center(r, c))
+            here = np.array([o.x, o.y])
+            dist = float(np.linalg.norm(end - here))
+            if not reach.distances[0] <= dist <= reach.distances[1]:
+                continue
+            u = (end - here) / dist
+            back = here - u * (o.radius + reach.behind)
+            if all(_segment_distance(np.array([p.x, p.y]), back, end) > max(o.radius, reach.sweep) + p.radius
+                   for p in others):
+                facts.add(("push_to", o.name, grid.symbol(r, c)))
+    for obj, rc in cell_of.items():
+        for d in DIRECTIONS:
+            chain = blockers(rc, d, occupant, grid, exclude=obj)
+            for b in chain:
+                if ("pushable", b) not in facts:
+                    continue
+                for f in [f for f in facts if f[0] == "push_to" and f[1] == b]:
+                    moved = dict(occupant)
+                    del moved[cell_of[b]]
+                    idx = _cell_index(f[2])
+                    moved[idx] = next(o for o in scene.objects if o.name == b)
+                    if b not in blockers(rc, d, moved, grid, exclude=obj) and idx != rc:
+                        facts.add(("push_out", obj, d, b, f[2]))
+    return facts
+
+
+def _cell_index(symbol: str) -> tuple[int, int]:
+    r, c = symbol[1:].split("_")
+    return int(r) - 1, int(c) - 1
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip((p - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
 
 
 def restrict(abstraction: Abstraction, predicates) -> set[tuple[str, ...]]:

@@ -27,10 +27,12 @@ from pathlib import Path
 import yaml
 from omegaconf import OmegaConf
 
-from vdemo.config import CONF_DIR, config_from_dict, repo_path
+from vdemo.config import CONF_DIR, config_from_dict, load_config, repo_path
 from vdemo.deploy_config import compose_plan_config
 from vdemo.envs.observations import LAYOUTS
+from vdemo.robots.floating_gripper import FINGER_TRAVEL, PALM_HALF
 from vdemo.planning import primitives
+from vdemo.planning.abstraction import PushReach
 from vdemo.planning.domain import (
     Domain,
     DomainError,
@@ -61,7 +63,10 @@ class Skill:
     def training_config(self):
         """The config a learned skill was trained with (its ``config.yaml``): the one source of
         the values deployment must share with training (M_P, M_theta, the decision period,
-        its success thresholds)."""
+        its success thresholds). A skill not yet trained gets the config its training would
+        start from (the task of its observation layout), which a scripted stand-in runs with."""
+        if self.kind == "learned" and not self.trained:
+            return _default_training_config(self.observation_layout)
         if self.kind != "learned" or "config" not in self.artifacts:
             raise DomainError(str(self.folder / SPEC), "implementation.artifacts.config", "the skill has no training config")
         path = self.artifacts["config"]
@@ -77,6 +82,11 @@ class Skill:
         if not callable(fn):
             raise DomainError(str(self.folder / SPEC), "implementation.callable", f"{self.callable!r} is not callable")
         return fn
+
+
+@functools.lru_cache(maxsize=8)
+def _default_training_config(layout: str):
+    return load_config([f"task={layout}"])
 
 
 @functools.lru_cache(maxsize=32)
@@ -202,3 +212,21 @@ def domain_and_repository(name: str, skills_dir: str = "skills") -> tuple[Domain
 
 def load_domain(name: str, skills_dir: str = "skills") -> Domain:
     return domain_and_repository(name, skills_dir)[0]
+
+
+def scene_reach(repository: SkillRepository, hand_sweep: float = PALM_HALF[0]) -> dict:
+    """What the scene abstraction needs to know of the skills (``Scene.grasp_width``,
+    ``Scene.push``), read from them: the width the grasp skills' training hand opens, and
+    the object widths and distances the push skill trained on; ``hand_sweep``: half the
+    width the pushing hand sweeps (the deployed hand's half length along its closing axis,
+    which the push skill holds across the push; default the training gripper's palm)."""
+    out = {"grasp_width": None, "push": None}
+    for skill in repository.skills.values():
+        if skill.kind != "learned":
+            continue
+        if skill.observation_layout == "grasp":
+            out["grasp_width"] = 2 * FINGER_TRAVEL
+        elif skill.observation_layout == "push":
+            task = skill.training_config().task
+            out["push"] = PushReach(tuple(task.push_diameter), tuple(task.push_distance), sweep=float(hand_sweep))
+    return out
