@@ -16,6 +16,7 @@ seed: 0
 render: false
 out: null                     # video path (default videos/deploy_<task>_<object>_<mode>_<seed>.mp4)
 policy: skills                # skills: the trained skills; scripted: the scripted operator as stand-in
+stand_ins: []                 # learned operators run by the scripted operator whatever policy says (e.g. [push])
 skills: skills
 # The runtime's own settings, per operator. What a skill was trained with (M_P, M_theta,
 # the decision period, lift height, n_place, zone sizes, upright limit, release patience) is

@@ -2,6 +2,8 @@
 
     python scripts/evaluate_tasks.py experiment=pick_and_place        # Tables 1-2
     python scripts/evaluate_tasks.py experiment=clear_and_place       # Table 3
+    python scripts/evaluate_tasks.py experiment=clear_and_place obstacle_counts=[3] wide_obstacles=1
+    python scripts/evaluate_tasks.py experiment=arrange arranged=3    # push 3 objects into a row
     python scripts/evaluate_tasks.py experiment=pick_and_place policy=scripted seeds=2 episodes=5
 
 Writes results.csv (an episode a row), operators.csv (an operator a row: step, outcome,
@@ -44,7 +46,8 @@ def main(cfg: DictConfig) -> None:
         df = ev.clear_and_place_rows(cfg, list(cfg.obstacle_counts), cfg.seeds, cfg.episodes,
                                      progress=keep, operators=operators, first_seed=cfg.first_seed)
     else:
-        raise ValueError(f"experiment={cfg.experiment}: choose pick_and_place or clear_and_place")
+        bar = tqdm(total=cfg.seeds * cfg.episodes, desc="arrange")
+        df = ev.arrange_rows(cfg, cfg.seeds, cfg.episodes, progress=keep, operators=operators, first_seed=cfg.first_seed)
     bar.close()
     table = ev.write_tables(cfg.experiment, df, pd.DataFrame(operators), out, cfg.policy, stamp=stamp)
     partial.unlink(missing_ok=True)

@@ -66,7 +66,12 @@ def test_an_untrained_learned_skill_is_an_error(skills_copy):
     (skills_copy / "place" / "skill.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
     domain, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
     with pytest.raises(ExecutionError, match="place: the learned skill .* is not trained"):
-        runtime(domain, repo, {"place": object()}).run_operator(("place", "target", "home", "box"))
+        runtime(domain, repo).run_operator(("place", "target", "home", "box"))
+    from vdemo.deploy.episode import make_policies
+    from vdemo.deploy_config import compose_deploy_config
+
+    policies = make_policies(compose_deploy_config([f"skills={skills_copy}"]), 0, repo)
+    assert "place" not in policies and "pickUp" in policies  # only a stand-in runs an untrained skill
 
 
 def test_policies_come_from_the_repository_whatever_the_folder_names(skills_copy):

@@ -136,6 +136,7 @@ class DeployConfig:
     render: bool = MISSING
     out: str | None = MISSING
     policy: str = MISSING
+    stand_ins: list[str] = MISSING
     skills: str = MISSING
     runtime: RuntimeConfig = field(default_factory=RuntimeConfig)
     workspace: WorkspaceConfig = field(default_factory=WorkspaceConfig)
@@ -247,7 +248,9 @@ def validate_deploy(cfg: DictConfig) -> None:
     _one_of(cfg, "mode", MODES)
     _at_least(cfg, 0, "obstacles", "wide_obstacles")
     _at_least(cfg, 1, "arranged")
-    _check(cfg, "wide_obstacles", lambda v: v <= cfg.obstacles, f"is more than obstacles={cfg.obstacles}")
+    counts = list(cfg.obstacle_counts) if "obstacle_counts" in cfg else [cfg.obstacles]
+    key = "obstacle_counts" if "obstacle_counts" in cfg else "obstacles"
+    _check(cfg, "wide_obstacles", lambda v: v <= min(counts), f"is more than {key}={counts if len(counts) > 1 else counts[0]}")
     _one_of(cfg, "wide_object", object_names())
     _one_of(cfg, "policy", POLICIES)
     validate_robot(cfg.robot)

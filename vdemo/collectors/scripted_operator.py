@@ -25,6 +25,7 @@ MIN_TOP_HEIGHT = 0.022  # pad half-length plus a little: fingertips clear the ta
 PUSH_HEIGHT = (0.03, 0.05)  # the closed pads' centre: fingertips 1 cm over the table, under the top
 PUSH_LEAD = PAD_HALF[1]  # pushing, the closed pads' edge is this far ahead of the end effector
 PUSH_DEPTH = 0.01  # m the pushing target lies inside the object: a steady push
+PUSH_SPEED = 0.5  # x the style's speed while in contact: a slow push lets the object follow the hand's turns
 PUSH_DONE = 0.008  # m from the zone's centre the push stops (an arm's hand trails its target)
 
 
@@ -36,6 +37,7 @@ class Waypoint:
     tol: float = 0.004  # m, how close the end effector must come
     wait_grasp: bool = False  # stay until G = 1 (and hold_after_grasp more decisions)
     terminal: bool = False  # stay here until the env ends the episode
+    speed: float = 1.0  # x the style's speed
 
 
 class ScriptedOperator(Operator):
@@ -140,7 +142,7 @@ class ScriptedOperator(Operator):
         u = to_zone / dist
         self.push_u, self.push_centre = u, centre
         contact = centre - u * (radius + PUSH_LEAD - min(PUSH_DEPTH, dist))
-        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u), True, terminal=True)
+        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u), True, terminal=True, speed=PUSH_SPEED)
 
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
@@ -166,7 +168,7 @@ class ScriptedOperator(Operator):
         if self.rng.random() < st.pause_prob:
             self.pause = int(self.rng.integers(*st.pause_len))
         # controller translation toward the waypoint at a jittered speed
-        step = st.speed * (1.0 + st.speed_jitter * self.rng.uniform(-1, 1))
+        step = wp.speed * st.speed * (1.0 + st.speed_jitter * self.rng.uniform(-1, 1))
         delta = geo.clip_norm(wp.pos - self.ctrl.pos, step)
         self.ctrl.pos = self.ctrl.pos + delta + self.rng.normal(0, st.pose_noise, 3)
         # controller rotation toward the waypoint, about as fast as the env allows

@@ -40,18 +40,24 @@ STAND_IN_TASKS = {"grasp": "grasp", "place": "place", "push": "push"}  # observa
 
 def make_policies(dcfg, seed: int, repository=None) -> dict:
     """A controller for every learned skill of the repository (``dcfg.skills``): its trained
-    policy, or with ``policy=scripted`` the scripted operator of its observation layout."""
+    policy (none for a skill not yet trained), or with ``policy=scripted`` (or for the
+    operators ``stand_ins`` names) the scripted operator of its observation layout, which
+    stands in for trained and untrained alike."""
     if repository is None:
         repository = domain_and_repository(dcfg.task.name, dcfg.skills)[1]
     policies = {}
+    unknown = set(dcfg.stand_ins) - {n for n, s in repository.skills.items() if s.kind == "learned"}
+    if unknown:
+        raise ConfigError(f"stand_ins={list(dcfg.stand_ins)}: {sorted(unknown)} are not learned operators of {repository.root}")
     for name, skill in repository.skills.items():
         if skill.kind != "learned":
             continue
-        if dcfg.policy == "scripted":
+        if dcfg.policy == "scripted" or name in dcfg.stand_ins:
             policies[name] = ScriptedStandIn(STAND_IN_TASKS[skill.observation_layout], skill.training_config().env.action,
                                              seed)
         elif dcfg.policy == "skills":
-            policies[name] = SkillController(skill.folder)
+            if skill.trained:  # an untrained skill has no policy: the runtime refuses to run it
+                policies[name] = SkillController(skill.folder)
         else:
             raise ValueError(f"policy={dcfg.policy!r}: choose 'skills' or 'scripted'")
     return policies
@@ -69,14 +75,14 @@ def sample_layout(dcfg, rng, repository=None, hand_sweep: float | None = None):
         kinds = {"target": str(dcfg.object)}
         tasks = [("pick_and_place", "target", str(dcfg.mode), BOX)]
     elif name == "clear_and_place":
+        reach = _reach(dcfg, repository, hand_sweep)["push"] if int(dcfg.wide_obstacles) else None
         scene = clear_and_place_scene(rng, grid, int(dcfg.obstacles), wide=int(dcfg.wide_obstacles),
-                                      wide_radius=_wide_radius(wide))
+                                      wide_radius=_wide_radius(wide), reach=reach)
         kinds = {o.name: "water_bottle" if o.name == "bottle" else wide if o.name.startswith("wide") else "cylinder"
                  for o in scene.objects}
         tasks = [("clear_and_place", "bottle", BOX)]
     else:
-        repository = repository or domain_and_repository(name, dcfg.skills)[1]
-        reach = scene_reach(repository) if hand_sweep is None else scene_reach(repository, hand_sweep)
+        reach = _reach(dcfg, repository, hand_sweep)
         scene, targets = arrange_scene(rng, grid, int(dcfg.arranged), reach["push"], reach["grasp_width"],
                                        radius=_wide_radius(wide))
         kinds = {o.name: wide for o in scene.objects}
@@ -84,6 +90,13 @@ def sample_layout(dcfg, rng, repository=None, hand_sweep: float | None = None):
     layout = {o.name: (sample_object(kinds[o.name], rng), (o.x, o.y)) for o in scene.objects}
     box_xy = scene.box_xy if scene.box_xy is not None else (grid.x[0] + 0.05, grid.y[1] + 0.15)
     return layout, tuple(box_xy), grid, tasks
+
+
+def _reach(dcfg, repository, hand_sweep: float | None) -> dict:
+    """``scene_reach`` of the task's skills, for a hand sweeping ``hand_sweep`` (default: the
+    training gripper's)."""
+    repository = repository or domain_and_repository(dcfg.task.name, dcfg.skills)[1]
+    return scene_reach(repository) if hand_sweep is None else scene_reach(repository, hand_sweep)
 
 
 def _wide_radius(kind: str) -> float:
@@ -112,9 +125,11 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     result = runtime.execute(domain, tasks)
     final = runtime.sense()
     if dcfg.task.name == "arrange":  # every object in its target cell
-        in_box = all(("at", o, cell) in final.facts for _, o, cell in tasks)
+        in_place = sum(("at", t[1], t[2]) in final.facts for t in tasks) / len(tasks)
+        in_box = in_place == 1.0
     else:
         in_box = ("at", tasks[0][1], BOX) in final.facts
+        in_place = float(in_box)
     # obstacles the plan set out to remove (the blockers); cleared = those now off the table
     planned = {step.split(", ")[1].rstrip(")") for step in result.plan if step.startswith("pickUp(top, cyl")}
     planned |= {step.split("(")[1].split(",")[0] for step in result.plan if step.startswith("push(wide")}
@@ -123,5 +138,5 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     cleared = sum(("at", n, "disposal") in final.facts or n in pushed for n in obstacles)
     return {"plan": result.plan, "outcomes": result.outcomes, "success": bool(result.success and in_box),
             "failed_operator": result.failed_operator, "replans": result.replans,
-            "obstacles": len(obstacles), "obstacles_cleared": cleared, "runtime": runtime}
+            "obstacles": len(obstacles), "obstacles_cleared": cleared, "in_place": in_place, "runtime": runtime}
 

@@ -83,13 +83,40 @@ def clear_and_place_rows(dcfg, counts, seeds: int, episodes: int, progress=None,
                 if operators is not None:
                     operators.extend(operator_rows(dict(obstacles=n, seed=seed, episode=ep), r))
                 to_clear = r["obstacles"]
-                row = dict(obstacles=n, seed=seed, episode=ep, success=r["success"], failed=r["failed_operator"],
+                row = dict(obstacles=n, wide=int(dcfg.wide_obstacles), seed=seed, episode=ep, success=r["success"],
+                           failed=r["failed_operator"],
                            blockers=to_clear, cleared=r["obstacles_cleared"] / to_clear if to_clear else 1.0,
                            plan_length=len(r["plan"]))
                 rows.append(row)
                 if progress:
                     progress(row)
     return pd.DataFrame(rows)
+
+
+def arrange_rows(dcfg, seeds: int, episodes: int, progress=None, operators=None, first_seed: int = 0) -> pd.DataFrame:
+    """Arrange episodes: whole-task success and the fraction of objects that ended in their cells."""
+    rows = []
+    for seed in range(first_seed, first_seed + seeds):
+        for ep in range(episodes):
+            cfg = dcfg.copy()
+            cfg.task.name, cfg.seed = "arrange", seed * 1000 + ep
+            r = run_episode(cfg)
+            if operators is not None:
+                operators.extend(operator_rows(dict(objects=int(dcfg.arranged), seed=seed, episode=ep), r))
+            row = dict(objects=int(dcfg.arranged), seed=seed, episode=ep, success=r["success"],
+                       failed=r["failed_operator"], in_place=r["in_place"])
+            rows.append(row)
+            if progress:
+                progress(row)
+    return pd.DataFrame(rows)
+
+
+def arrange_table(df: pd.DataFrame) -> str:
+    lines = ["| objects | task success | objects in their cells |", "| --- | --- | --- |"]
+    for n, g in df.groupby("objects"):
+        per_seed = g.groupby("seed")[["success", "in_place"]].mean()
+        lines.append(f"| {n} | {ci(per_seed['success'])} | {ci(per_seed['in_place'])} |")
+    return "\n".join(lines)
 
 
 def ci(series_by_seed) -> str:
@@ -126,11 +153,14 @@ def cross_robot_table(rows: dict[str, pd.DataFrame]) -> str:
 
 
 def clear_and_place_table(df: pd.DataFrame) -> str:
+    """One row per obstacle count (and count of wide obstacles, pushed aside, where there are)."""
     lines = ["| obstacles | task success | obstacles cleared | paper (success / cleared) |", "| --- | --- | --- | --- |"]
-    for n, g in df.groupby("obstacles"):
+    wide = df["wide"] if "wide" in df else pd.Series(0, index=df.index)
+    for (n, w), g in df.assign(wide=wide).groupby(["obstacles", "wide"]):
         per_seed = g.groupby("seed")[["success", "cleared"]].mean()
-        p = PAPER_CAP.get(int(n), ("?", "?"))
-        lines.append(f"| {n} | {ci(per_seed['success'])} | {ci(per_seed['cleared'])} | {p[0]} / {p[1]} |")
+        p = PAPER_CAP.get(int(n), ("?", "?")) if w == 0 else ("-", "-")
+        label = f"{n}" + (f" ({w} wide)" if w else "")
+        lines.append(f"| {label} | {ci(per_seed['success'])} | {ci(per_seed['cleared'])} | {p[0]} / {p[1]} |")
     return "\n".join(lines)
 
 
@@ -201,7 +231,8 @@ def write_tables(experiment: str, df: pd.DataFrame, operators: pd.DataFrame, out
     chart.png in ``out``; returns the table."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    table = pick_and_place_table(df) if experiment == "pick_and_place" else clear_and_place_table(df)
+    table = {"pick_and_place": pick_and_place_table, "clear_and_place": clear_and_place_table,
+             "arrange": arrange_table}[experiment](df)
     df.to_csv(out / "results.csv", index=False)
     operators.to_csv(out / "operators.csv", index=False)
     head = f"policy={policy}\n" + (f"stamp: {stamp}\n" if stamp else "")
@@ -222,6 +253,11 @@ def bar_chart(df: pd.DataFrame, experiment: str, path) -> None:
         ours = [100 * df[(df.object == o) & (df["mode"] == m)]["success"].mean() for o, m in keys]
         paper = [PAPER_PNP.get(k, (0, 0, 0, 0))[3] for k in keys]
         labels = [f"{o}\n{m}" for o, m in keys]
+    elif experiment == "arrange":
+        keys = sorted(df.objects.unique())
+        ours = [100 * df[df.objects == n]["success"].mean() for n in keys]
+        paper = [0 for _ in keys]
+        labels = [f"{n} objects" for n in keys]
     else:
         keys = sorted(df.obstacles.unique())
         ours = [100 * df[df.obstacles == n]["success"].mean() for n in keys]

@@ -11,6 +11,7 @@ distance from the robot.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -20,6 +21,7 @@ from vdemo.planning.planner import Problem
 
 BOX_HALF_DIAGONAL = 0.07  # m, beyond box_spacing: the box's floor half width and a margin
 MARGIN = 0.005  # m an arrange scene keeps from every limit of a push
+DRAWS = 2000  # clear-and-place scenes drawn for one with pushable wide blockers (on the Panda ~2 % of 5 obstacles qualify)
 
 
 def pick_and_place_scene(rng: np.random.Generator, grid: Grid, obj: str = "cylinder", box_spacing: float = 0.15,
@@ -35,33 +37,39 @@ def pick_and_place_scene(rng: np.random.Generator, grid: Grid, obj: str = "cylin
 
 
 def clear_and_place_scene(rng: np.random.Generator, grid: Grid, obstacles: int, target: str = "bottle",
-                          wide: int = 0, wide_radius: float = 0.035) -> Scene:
+                          wide: int = 0, wide_radius: float = 0.035, reach=None) -> Scene:
     """``wide`` of the obstacles (among those blocking the bottle's left or right side) are
     ``wide_radius`` cylinders, too wide to grasp, named ``wide1``..; no two of them diagonal
-    neighbours (they would overlap)."""
+    neighbours (they would overlap). With ``reach`` (the push skill's ``PushReach``), only
+    blockers that a push can take out of a side's corridor become wide: the scene has a plan."""
     if wide > obstacles:
         raise ValueError(f"{wide} wide obstacles asked for among {obstacles} obstacles")
-    for _ in range(100):  # redrawn until enough obstacles block a side of the target
+    for _ in range(DRAWS):  # redrawn until enough obstacles block a side of the target (and can be pushed out)
         scene = _clear_and_place_cylinders(rng, grid, obstacles, target)
         if wide == 0:
             return scene
-        chosen = _wide_blockers(scene, grid, target, wide, rng)
+        chosen = _wide_blockers(scene, grid, target, wide, rng, reach, wide_radius)
         if chosen:
             break
     else:
-        raise ValueError(f"no scene of {obstacles} obstacles in 100 draws has {wide} apart blocking the {target}'s sides")
+        raise ValueError(f"no scene of {obstacles} obstacles in {DRAWS} draws has {wide} apart blocking the {target}'s sides"
+                         + (" that a push can take out" if reach is not None else ""))
     by_name = {o.name: o for o in scene.objects}
     renamed = {c: f"wide{i + 1}" for i, c in enumerate(sorted(chosen, key=lambda n: (by_name[n].x, by_name[n].y)))}
     objects = [SceneObject(renamed[o.name], o.x, o.y, wide_radius) if o.name in renamed else o for o in scene.objects]
     return Scene(objects, box_xy=scene.box_xy)
 
 
-def _wide_blockers(scene: Scene, grid: Grid, target: str, wide: int, rng) -> list[str]:
+def _wide_blockers(scene: Scene, grid: Grid, target: str, wide: int, rng, reach=None,
+                   wide_radius: float = 0.035) -> list[str]:
     """``wide`` obstacles blocking the target's left or right side, no two diagonal neighbours
-    (none when there are not so many)."""
+    (none when there are not so many); with ``reach``, each one that a push can take out of
+    that side's corridor once it is wide (with MARGIN to spare)."""
     facts = abstract(scene, grid).facts
     blocking = sorted({b for f in facts if f[0] == "after" and f[1] == target and f[2] in ("left", "right")
                        for b in f[3:] if b != "none"})
+    if reach is not None:
+        blocking = [b for b in blocking if _pushable_out(scene, grid, target, b, reach, wide_radius)]
     by_name = {o.name: o for o in scene.objects}
     chosen: list[str] = []
     for name in rng.permutation(blocking) if blocking else []:
@@ -69,6 +77,14 @@ def _wide_blockers(scene: Scene, grid: Grid, target: str, wide: int, rng) -> lis
         if len(chosen) < wide and all(np.hypot(o.x - by_name[c].x, o.y - by_name[c].y) > 2 * grid.cell for c in chosen):
             chosen.append(str(name))
     return chosen if len(chosen) == wide else []
+
+
+def _pushable_out(scene: Scene, grid: Grid, target: str, name: str, reach, radius: float) -> bool:
+    wide = [SceneObject(o.name, o.x, o.y, radius + MARGIN if o.name == name else o.radius + MARGIN)
+            for o in scene.objects]
+    any_width = dataclasses.replace(reach, widths=(0.0, np.inf))  # the object becomes wide: only the path counts
+    facts = abstract(Scene(wide, grasp_width=0.0, push=any_width), grid).facts
+    return any(f[0] == "push_out" and f[1] == target and f[3] == name for f in facts)
 
 
 def _clear_and_place_cylinders(rng: np.random.Generator, grid: Grid, obstacles: int, target: str) -> Scene:
