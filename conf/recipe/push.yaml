@@ -1,0 +1,24 @@
+# The push skill's recipe (ours, issue 19), as far as it has been run:
+#   python scripts/train.py recipe=push seed=0 out=runs/push_seed0
+# From scratch on random heights with the 50 scripted demos (data/demos/push_scripted): a
+# PPO+GAIL+BC phase, then PPO+BC without GAIL, whose reward per step (0.010) had outweighed the
+# task's (0.003) by the end of the first phase, as in place. 3.6 M frames.
+defaults:
+  - recipe_schema
+  - _self_
+
+name: push
+skill: push
+chain:
+  - name: push_gail_bc
+    train: [task=push, stage=random_height, preset.phase_frames=null,
+            "task.stage_phases.random_height=[{name:ppo_gail_bc,frames:2000000,lr:2.5e-4,gail:true,bc:true}]"]
+  - name: push_bc
+    init_from: push_gail_bc
+    train: [task=push, stage=random_height, preset.phase_frames=null,
+            "task.stage_phases.random_height=[{name:ppo_bc,frames:1600000,lr:1.0e-4,gail:false,bc:true}]"]
+  - name: package
+    package:
+      runs: [push_gail_bc, push_bc]
+  - name: evaluate
+    evaluate: {}
