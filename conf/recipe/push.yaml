@@ -2,7 +2,7 @@
 #   python scripts/train.py recipe=push seed=0 out=runs/push_seed0
 # From scratch on random heights with the 50 scripted demos (data/demos/push_scripted): a
 # PPO+GAIL+BC phase, then PPO+BC without GAIL, whose reward per step (0.010) had outweighed the
-# task's (0.003) by the end of the first phase, as in place. 3.6 M frames.
+# task's (0.003) by the end of the first phase, as in place. 3.2 M frames.
 defaults:
   - recipe_schema
   - _self_
@@ -16,7 +16,7 @@ chain:
   - name: push_bc
     init_from: push_gail_bc
     train: [task=push, stage=random_height, preset.phase_frames=null,
-            "task.stage_phases.random_height=[{name:ppo_bc,frames:1600000,lr:1.0e-4,gail:false,bc:true}]"]
+            "task.stage_phases.random_height=[{name:ppo_bc,frames:1200000,lr:1.0e-4,gail:false,bc:true}]"]
   - name: package
     package:
       runs: [push_gail_bc, push_bc]
