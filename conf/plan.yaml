@@ -11,6 +11,8 @@ problem:
   object: cylinder        # pick-and-place target
   mode: top               # pick-and-place grasp: top | lat
   obstacles: 3            # clear-and-place obstacle cylinders
+  wide_obstacles: 0       # clear-and-place: of them, too wide to grasp (pushed aside)
+  arranged: 3             # arrange: objects pushed into a row
 planner:
   max_depth: 500
   max_expansions: 200000

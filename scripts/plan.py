@@ -2,6 +2,8 @@
 
     python scripts/plan.py domain=clear_and_place problem.obstacles=5 seed=0
     python scripts/plan.py domain=pick_and_place problem.object=cylinder problem.mode=lat
+    python scripts/plan.py domain=clear_and_place problem.obstacles=5 problem.wide_obstacles=1
+    python scripts/plan.py domain=arrange problem.arranged=3
 """
 
 import sys
@@ -10,12 +12,13 @@ from vdemo.cli import run_cli
 from vdemo.deploy_config import compose_plan_config
 from vdemo.planning.planner import PlanningError
 from vdemo.planning.session import describe_state, setup_from_config
-from vdemo.skills.repository import build_domain
+from vdemo.skills.repository import build_domain, scene_reach
 
 
 def main(argv: list[str]) -> int:
     cfg = compose_plan_config(argv)
-    setup = setup_from_config(cfg, build_domain(cfg.domain, cfg.skills)[0])
+    domain, repository = build_domain(cfg.domain, cfg.skills)
+    setup = setup_from_config(cfg, domain, scene_reach(repository))
     print(f"domain {setup.domain.name}, tasks: {', '.join(map(str, setup.problem.tasks))}")
     print("initial state:")
     print(describe_state(setup))

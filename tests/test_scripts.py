@@ -84,6 +84,15 @@ def test_plan_script_prints_state_plan_and_tree():
     assert "release(bottle)" in out.stdout and "[m_clear]" in out.stdout
 
 
+def test_plan_script_pushes_what_it_cannot_grasp():
+    out = run("scripts/plan.py", "domain=clear_and_place", "problem.obstacles=5", "problem.wide_obstacles=1", "seed=1")
+    assert out.returncode == 0, out.stderr
+    assert "push(wide1," in out.stdout and "[m_clear_push]" in out.stdout and "release(bottle)" in out.stdout
+    out = run("scripts/plan.py", "domain=arrange", "problem.arranged=3")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.count("[m_arrange]") == 3
+
+
 def test_evaluate_tasks_writes_tables(tmp_path):
     out = run("scripts/evaluate_tasks.py", "experiment=pick_and_place", "policy=scripted", "objects=[cylinder]",
               "modes=[top]", "seeds=2", "episodes=1", f"hydra.run.dir={tmp_path}")

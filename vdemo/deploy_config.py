@@ -158,6 +158,8 @@ class ProblemConfig:
     object: str = MISSING
     mode: str = MISSING
     obstacles: int = MISSING
+    wide_obstacles: int = MISSING
+    arranged: int = MISSING
 
 
 @dataclass
@@ -273,8 +275,10 @@ def validate_evaluate_tasks(cfg: DictConfig) -> None:
 def validate_plan(cfg: DictConfig) -> None:
     _one_of(cfg, "problem.object", object_names())
     _one_of(cfg, "problem.mode", MODES)
-    _at_least(cfg, 0, "problem.obstacles")
-    _at_least(cfg, 1, "planner.max_depth", "planner.max_expansions")
+    _at_least(cfg, 0, "problem.obstacles", "problem.wide_obstacles")
+    _check(cfg, "problem.wide_obstacles", lambda v: v <= cfg.problem.obstacles,
+           f"is more than problem.obstacles={cfg.problem.obstacles}")
+    _at_least(cfg, 1, "problem.arranged", "planner.max_depth", "planner.max_expansions")
     validate_workspace(cfg)
 
 
