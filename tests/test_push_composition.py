@@ -34,6 +34,21 @@ def test_objects_wider_than_the_hand_opens_are_pushable_not_graspable():
     assert {f for f in wide_hand if f[0] == "push_to"} < {f for f in facts if f[0] == "push_to"}
 
 
+def test_a_glass_wider_than_the_hand_opens_is_graspable_by_its_stem():
+    from vdemo.deploy.objects import sample_object
+
+    rng = np.random.default_rng(0)
+    glass, wide = sample_object("wine_glass", rng), sample_object("wide_cylinder", rng)
+    assert 2 * glass.half_extents[0] > 0.05 > glass.narrowest_width  # bowl wider than the opening, stem not
+    assert wide.narrowest_width > 0.05
+    scene = Scene([SceneObject("glass", *GRID.center(2, 2), glass.half_extents[0], grip_width=glass.narrowest_width),
+                   SceneObject("jar", *GRID.center(2, 6), wide.half_extents[0], grip_width=wide.narrowest_width)],
+                  grasp_width=0.05, push=REACH)
+    facts = abstract(scene, GRID).facts
+    assert ("graspable", "glass") in facts and ("pushable", "glass") not in facts
+    assert ("pushable", "jar") in facts and ("graspable", "jar") not in facts
+
+
 def blocked_bottle(reach=REACH) -> Scene:
     """The bottle with one wide obstacle right in front of it, in both side corridors."""
     return Scene([SceneObject("wide1", *GRID.center(2, 5), 0.035), SceneObject("bottle", *GRID.center(4, 5), 0.025)],

@@ -32,6 +32,15 @@ class ObjectSpec:
     shell_from: float | None = None  # z from the base above which the object is a thin shell
     shape: str = "revolution"  # cylinder | box | revolution
 
+    @property
+    def narrowest_width(self) -> float:
+        """The narrowest width a parallel grasp can close on: a revolution's thinnest ring (a
+        glass's stem, a bottle's neck), a box's or cylinder's width. Its bounding box, all a
+        skill observes, can be wider than the hand opens while this is not."""
+        if self.profile:
+            return 2 * min(r for _, r in self.profile)
+        return 2 * min(self.half_extents[:2])
+
 
 SHELL_THICKNESS = 0.002  # glass wall of a wine glass's bowl
 

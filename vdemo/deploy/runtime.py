@@ -86,13 +86,13 @@ class Runtime:
         for name, spec in self.objects.items():
             x, y, z = self.object_xyz(name)
             if name == self.held:
-                table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
+                table_objects.append(SceneObject(name, x, y, spec.half_extents[0], grip_width=spec.narrowest_width))
             elif abs(x - bx) <= BOX_INNER[0] and abs(y - by) <= BOX_INNER[1] and z < 0.15:
                 placed[name] = BOX
             elif z < geo.OFF_TABLE_Z or self.grid.index(x, y) is None:
                 placed[name] = DISPOSAL
             else:
-                table_objects.append(SceneObject(name, x, y, spec.half_extents[0]))
+                table_objects.append(SceneObject(name, x, y, spec.half_extents[0], grip_width=spec.narrowest_width))
         if self.table is None:
             raise ExecutionError("the runtime senses the scene only with the table config (Runtime(table=...))")
         scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,

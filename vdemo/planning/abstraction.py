@@ -22,8 +22,9 @@ Rules:
 - ``left_free/right_free/front_free(o)`` hold when the side has no blocker; the blocker
   chain ``next_blocker(o, d, b)``, ``after(o, d, b, b2)`` (``none`` ends it) lets the
   clear-and-place domain remove them one by one.
-- **Grasp or push.** With ``Scene.grasp_width`` set, ``graspable(o)`` holds for objects no
-  wider than it (the width the grasp skill's hand opens in training); with ``Scene.push``
+- **Grasp or push.** With ``Scene.grasp_width`` set, ``graspable(o)`` holds for objects whose
+  narrowest part (``SceneObject.grip_width``: a glass's stem) is no wider than it (the width
+  the grasp skill's hand opens in training); with ``Scene.push``
   set, ``pushable(o)`` for the objects a push skill can slide (wider than ``grasp_width``:
   the push skill's training objects), and ``push_to(o, l)`` for each free cell ``l`` whose
   centre lies at a trained push distance from o, with the push's swept corridor (as wide as
@@ -50,6 +51,7 @@ class SceneObject:
     y: float
     radius: float
     movable: bool = True
+    grip_width: float | None = None  # the narrowest width a grasp closes on (None: 2 x radius)
 
 
 @dataclass
@@ -145,7 +147,7 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
             facts.add(("at", o.name, grid.symbol(*idx)))
         if o.movable:
             facts.add(("movable", o.name))
-        if scene.grasp_width is None or 2 * o.radius <= scene.grasp_width:
+        if scene.grasp_width is None or _grip_width(o) <= scene.grasp_width:
             facts.add(("graspable", o.name))
     facts.add(("at", "robot", scene.robot_at))
     for r in range(-1, R + 1):
@@ -200,8 +202,8 @@ def push_facts(scene: Scene, grid: Grid, occupant: dict, cell_of: dict) -> set[t
         width = 2 * o.radius
         if o.name not in cell_of or not o.movable or width < reach.widths[0] or width > reach.widths[1]:
             continue
-        if scene.grasp_width is not None and width <= scene.grasp_width:
-            continue
+        if scene.grasp_width is not None and _grip_width(o) <= scene.grasp_width:
+            continue  # a glass's bounding box may be wide: its stem is not
         facts.add(("pushable", o.name))
         start = cell_of[o.name]
         others = [p for p in scene.objects if p.name != o.name and p.name in cell_of]
@@ -232,6 +234,10 @@ def push_facts(scene: Scene, grid: Grid, occupant: dict, cell_of: dict) -> set[t
                     if b not in blockers(rc, d, moved, grid, exclude=obj) and idx != rc:
                         facts.add(("push_out", obj, d, b, f[2]))
     return facts
+
+
+def _grip_width(o: SceneObject) -> float:
+    return 2 * o.radius if o.grip_width is None else o.grip_width
 
 
 def _cell_index(symbol: str) -> tuple[int, int]:
