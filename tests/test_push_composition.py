@@ -127,10 +127,20 @@ def test_the_arrange_hddl_export_parses_with_unified_planning(tmp_path):
     assert len(parsed.task_network.subtasks) == 3
 
 
-def test_an_untrained_skill_gets_the_config_its_training_starts_from():
-    _, repo = domain_and_repository("arrange")
-    push = repo.skills["push"]
-    cfg = push.training_config()
+def test_an_untrained_skill_gets_the_config_its_training_starts_from(tmp_path):
+    import shutil
+
+    import yaml
+
+    from conftest import ROOT
+
+    skills = tmp_path / "skills"
+    shutil.copytree(ROOT / "skills", skills, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx", "grasp_states"))
+    spec = yaml.safe_load((skills / "push" / "skill.yaml").read_text())
+    spec["implementation"] = {"kind": "learned", "trained": False, "observation_layout": "push"}
+    (skills / "push" / "skill.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
+    _, repo = domain_and_repository("arrange", str(skills))
+    cfg = repo.skills["push"].training_config()
     assert cfg.task.name == "push" and list(cfg.task.push_diameter) == [0.06, 0.08]
     assert scene_reach(repo)["push"].distances == tuple(cfg.task.push_distance)
 
