@@ -82,7 +82,7 @@ def test_policies_come_from_the_repository_whatever_the_folder_names(skills_copy
     shutil.move(skills_copy / "grasp_and_lift", skills_copy / "my_grasp")
     cfg = compose_deploy_config(["task=pick_and_place", f"skills={skills_copy}"])
     policies = make_policies(cfg, 0)
-    assert set(policies) == {"pickUp", "place"} and all(isinstance(p, SkillController) for p in policies.values())
+    assert set(policies) == {"pickUp", "place", "push"} and all(isinstance(p, SkillController) for p in policies.values())
     cfg.policy = "scripted"
     assert all(isinstance(p, ScriptedStandIn) for p in make_policies(cfg, 0).values())
 
