@@ -205,19 +205,18 @@ def push_facts(scene: Scene, grid: Grid, occupant: dict, cell_of: dict) -> set[t
         if scene.grasp_width is not None and _grip_width(o) <= scene.grasp_width:
             continue  # a glass's bounding box may be wide: its stem is not
         facts.add(("pushable", o.name))
-        start = cell_of[o.name]
         others = [p for p in scene.objects if p.name != o.name and p.name in cell_of]
+        here = np.array([o.x, o.y])
         for (r, c) in ((r, c) for r in range(grid.rows) for c in range(grid.cols)):
             if (r, c) in occupant:
                 continue
             end = np.array(grid.center(r, c))
-            here = np.array([o.x, o.y])
             dist = float(np.linalg.norm(end - here))
             if not reach.distances[0] <= dist <= reach.distances[1]:
                 continue
             u = (end - here) / dist
             back = here - u * (o.radius + reach.behind)
-            if all(_segment_distance(np.array([p.x, p.y]), back, end) > max(o.radius, reach.sweep) + p.radius
+            if all(segment_distance(np.array([p.x, p.y]), back, end) > max(o.radius, reach.sweep) + p.radius
                    for p in others):
                 facts.add(("push_to", o.name, grid.symbol(r, c)))
     for obj, rc in cell_of.items():
@@ -245,7 +244,8 @@ def _cell_index(symbol: str) -> tuple[int, int]:
     return int(r) - 1, int(c) - 1
 
 
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Distance from point ``p`` to the segment ``a``-``b`` (xy)."""
     ab = b - a
     t = float(np.clip((p - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0))
     return float(np.linalg.norm(p - (a + t * ab)))

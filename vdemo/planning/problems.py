@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from vdemo.planning.abstraction import BOX, Grid, Scene, SceneObject, abstract, restrict
+from vdemo.planning.abstraction import BOX, Grid, Scene, SceneObject, abstract, restrict, segment_distance
 from vdemo.planning.planner import Problem
 
 BOX_HALF_DIAGONAL = 0.07  # m, beyond box_spacing: the box's floor half width and a margin
@@ -161,8 +161,7 @@ def _path_clear(o: SceneObject, end, ends, radius: float, reach) -> bool:
         p = np.array(e)
         if np.allclose(p, b):
             continue
-        t = float(np.clip((p - back) @ (b - back) / float((b - back) @ (b - back)), 0.0, 1.0))
-        if np.linalg.norm(p - (back + t * (b - back))) <= max(radius, reach.sweep) + radius:
+        if segment_distance(p, back, b) <= max(radius, reach.sweep) + radius:
             return False
     return True
 
