@@ -44,6 +44,16 @@ def test_the_push_observation_names_what_the_world_holds(env):
     assert ph.finger_opening() < 1e-3  # the hand starts closed
 
 
+def test_the_first_decision_earns_no_shaping_for_a_distance_it_did_not_cover():
+    """Bug: the start potentials were read before the physics was forwarded, i.e. from the
+    previous episode's poses, and the first decision's shaping was up to ~0.5 of noise."""
+    env = make_env(load_config(["task=push", "task.push_aim_shaping=2.0"]))
+    for seed in (1, 2, 3):
+        env.set_seed(seed)
+        td = hold_step(env, env.reset())
+        assert abs(float(td["reward"])) < 1e-3, seed
+
+
 def test_the_hand_stays_closed_whatever_c_says(env):
     env.set_seed(1)
     td = env.reset()
@@ -97,3 +107,27 @@ def test_bad_push_ranges_name_their_key():
         load_config(["task=push", "task.push_diameter=[0.08,0.06]"])
     with pytest.raises(ConfigError, match="task.push_tip_deg"):
         load_config(["task=push", "task.push_tip_deg=5"])
+
+
+def test_the_aim_shaping_rewards_the_hand_for_following_the_objects_back():
+    env = make_env(load_config(["task=push", "task.push_shaping=0", "task.push_aim_shaping=2.0"]))
+    env.set_seed(5)
+    td = env.reset()
+    ph, task = env.dm_physics, env.dm_task
+    base, zone = base_centre(ph.object_corners())[:2], ph.zone_pos()[:2]
+    u = (zone - base) / np.linalg.norm(zone - base)
+    back = base - u * ph.object_size()[0]
+    assert task.aim_distance(ph) == pytest.approx(np.linalg.norm(ph.ee_pos()[:2] - back), abs=1e-9)
+    before = task.aim_distance(ph)
+    td = td.clone()
+    step = np.zeros(3)
+    step[:2] = 0.004 * (back - ph.ee_pos()[:2]) / np.linalg.norm(back - ph.ee_pos()[:2])
+    td.set(("action", "move"), torch.tensor([*step, 1, 0, 0, 0], dtype=torch.float32))
+    td.set(("action", "grip"), torch.tensor([0.0]))
+    td = env.step(td)["next"]
+    after = task.aim_distance(ph)
+    assert after < before - 1e-3  # the hand moved toward the back
+    assert float(td["reward"]) == pytest.approx(2.0 * (before - after), abs=1e-5)
+    ph.set_object_pose([zone[0], zone[1], ph.object_size()[1] / 2], [1, 0, 0, 0])
+    ph.forward()
+    assert task.aim_distance(ph) == pytest.approx(0.0, abs=1e-4)  # faded out at the zone's centre

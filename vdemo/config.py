@@ -152,6 +152,9 @@ class TaskConfig:
     n_push: int = 10  # consecutive steps in the zone, upright, for success
     reward_push: float = 0.1  # each step in the zone and upright
     push_shaping: float = 5.0  # x the step's decrease of the base-to-zone distance (potential-based)
+    # x the step's decrease of the hand's distance (xy) to the object's back, seen from the zone
+    # (potential-based, faded out inside the zone): re-aim as the object drifts off the line
+    push_aim_shaping: float = 0.0
     push_tip_deg: float = 30.0  # the object's axis further from vertical: tipped over (failure)
     push_lift_limit: float = 0.01  # m the object's base may rise off the table: more is a lift (failure)
     grasp_states: str = "data/grasp_states/scripted"  # dataset of grasp end states
@@ -500,6 +503,7 @@ def validate(cfg: DictConfig) -> None:
             if not lo <= low <= high <= hi:
                 raise ConfigError(f"{key}=[{low}, {high}] must be a range within [{lo}, {hi}]")
         _range(cfg, "task.n_push", 1, None)
+        _range(cfg, "task.push_aim_shaping", 0.0, None)
         _range(cfg, "task.push_tip_deg", cfg.task.upright_max_deg, 90.0)
         _range(cfg, "task.push_lift_limit", 0.0, 0.1)
     _range(cfg, "num_envs", 1, None)

@@ -6,7 +6,11 @@ area; the gripper starts above, closed (``task.hold_grip``: C is ignored, as in 
 step with the object's base centre within ``zone_radius`` of the zone and its axis within
 ``upright_max_deg`` of vertical earns R_push; ``n_push`` such steps in a row succeed (leaving
 the zone only restarts the count: a push may overshoot and come back). ``push_shaping`` adds
-the potential-based term, weight x the step's decrease of the base-to-zone distance.
+the potential-based term, weight x the step's decrease of the base-to-zone distance;
+``push_aim_shaping`` another, x the decrease of the hand's horizontal distance to the object's
+back as seen from the zone (faded out inside the zone, where that direction is undefined): an
+object that drifts off the line moves its back, and following it steers the push (traced: the
+policy without it stopped 2-4 cm beside the zone once a push had drifted sideways).
 Failures: the object tipped (axis beyond ``push_tip_deg``), lifted (base more than
 ``push_lift_limit`` off the table), gripper-table collision, leaving the region.
 """
@@ -26,7 +30,7 @@ class PushTask(GripperTask):
     def __init__(self, cfg, random=None):
         super().__init__(cfg, random=random)
         self.in_zone_steps = 0
-        self._zone_dist = 0.0
+        self._zone_dist = self._aim_dist = 0.0
 
     def initialize_episode(self, physics):
         self.draw_embodiment(physics)
@@ -42,7 +46,9 @@ class PushTask(GripperTask):
         physics.command_gripper(True)
         physics.set_zone([zone[0], zone[1], 0.0])
         self.in_zone_steps, self._reward = 0, 0.0
+        physics.forward()  # positions of this episode's start: the shaping's first potentials
         self._zone_dist = self.distance_to_zone(physics)
+        self._aim_dist = self.aim_distance(physics)
 
     def _sample_start(self, radius: float) -> tuple[np.ndarray, np.ndarray]:
         """Object and zone centres in the object area, ``push_distance`` apart, the object
@@ -60,6 +66,17 @@ class PushTask(GripperTask):
     def distance_to_zone(self, physics) -> float:
         return float(np.linalg.norm((base_centre(physics.object_corners()) - physics.zone_pos())[:2]))
 
+    def aim_distance(self, physics) -> float:
+        """The hand's horizontal distance to the object's back (the side away from the zone),
+        scaled by min(1, base-to-zone distance / zone radius)."""
+        base, zone = base_centre(physics.object_corners())[:2], physics.zone_pos()[:2]
+        dist = float(np.linalg.norm(zone - base))
+        if dist < 1e-9:
+            return 0.0
+        radius, _ = physics.object_size()
+        back = base - (zone - base) / dist * radius
+        return float(np.linalg.norm(physics.ee_pos()[:2] - back)) * min(1.0, dist / self.cfg.task.zone_radius)
+
     def after_step(self, physics):
         t = self.cfg.task
         contacts = physics.contact_summary()
@@ -69,8 +86,10 @@ class PushTask(GripperTask):
         upright = tilt <= t.upright_max_deg
         placed = upright and within_zone(base - physics.zone_pos(), t.zone_radius)
         dist = self.distance_to_zone(physics)
-        self._reward = (t.reward_push if placed else 0.0) + t.push_shaping * (self._zone_dist - dist)
-        self._zone_dist = dist
+        aim = self.aim_distance(physics) if t.push_aim_shaping else 0.0
+        self._reward = ((t.reward_push if placed else 0.0) + t.push_shaping * (self._zone_dist - dist)
+                        + t.push_aim_shaping * (self._aim_dist - aim))
+        self._zone_dist, self._aim_dist = dist, aim
         self.in_zone_steps = self.in_zone_steps + 1 if placed else 0
         self.success = self.in_zone_steps >= t.n_push
         if self.success:
