@@ -2,7 +2,9 @@
 #   python scripts/train.py recipe=push seed=0 out=runs/push_seed0
 # From scratch on random heights with the 50 scripted demos (data/demos/push_scripted): a
 # PPO+GAIL+BC phase, then PPO+BC without GAIL, whose reward per step (0.010) had outweighed the
-# task's (0.003) by the end of the first phase, as in place. 3.2 M frames.
+# task's (0.003) by the end of the first phase, as in place; then the aim shaping
+# (task.push_aim_shaping, see vdemo/envs/push.py) after a critic warm-up for its reward, BC on
+# the closed-loop operator's demos. 4.8 M frames.
 defaults:
   - recipe_schema
   - _self_
@@ -17,8 +19,12 @@ chain:
     init_from: push_gail_bc
     train: [task=push, stage=random_height, preset.phase_frames=null,
             "task.stage_phases.random_height=[{name:ppo_bc,frames:1200000,lr:1.0e-4,gail:false,bc:true}]"]
+  - name: push_aim
+    init_from: push_bc
+    train: [task=push, stage=random_height, preset.phase_frames=null, task.push_aim_shaping=3.0,
+            "task.stage_phases.random_height=[{name:critic_warmup,frames:160000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_aim,frames:1440000,lr:1.0e-4,gail:false,bc:true}]"]
   - name: package
     package:
-      runs: [push_gail_bc, push_bc]
+      runs: [push_gail_bc, push_bc, push_aim]
   - name: evaluate
     evaluate: {}
