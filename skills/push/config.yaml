@@ -27,13 +27,14 @@ task:
   n_push: 10
   reward_push: 0.1
   push_shaping: 5.0
+  push_aim_shaping: 3.0
   push_tip_deg: 30.0
   push_lift_limit: 0.01
   grasp_states: data/grasp_states/scripted
   stage_phases:
     random_height:
-    - name: ppo_bc
-      frames: 1200000
+    - name: ppo_bc_aim_3
+      frames: 1600000
       lr: 0.0001
       gail: false
       bc: true
@@ -226,7 +227,7 @@ preset:
   max_phase_frames: null
 resume: false
 overwrite: false
-init_from: /work/main/runs/push/p1/final.pt
+init_from: /work/main/runs/push/p4/final.pt
 seed: 0
 num_envs: 1
 recipe:
