@@ -47,8 +47,7 @@ class PushTask(GripperTask):
         physics.set_zone([zone[0], zone[1], 0.0])
         self.in_zone_steps, self._reward = 0, 0.0
         physics.forward()  # positions of this episode's start: the shaping's first potentials
-        self._zone_dist = self.distance_to_zone(physics)
-        self._aim_dist = self.aim_distance(physics)
+        self._zone_dist, self._aim_dist = self.potentials(physics, base_centre(physics.object_corners()))
 
     def _sample_start(self, radius: float) -> tuple[np.ndarray, np.ndarray]:
         """Object and zone centres in the object area, ``push_distance`` apart, the object
@@ -63,19 +62,19 @@ class PushTask(GripperTask):
                 return xy, zone
         raise RuntimeError("could not place a push zone in the object area; check task.push_distance")
 
-    def distance_to_zone(self, physics) -> float:
-        return float(np.linalg.norm((base_centre(physics.object_corners()) - physics.zone_pos())[:2]))
+    def potentials(self, physics, base: np.ndarray) -> tuple[float, float]:
+        """(base-to-zone distance, aim distance) for the object's base centre ``base``: the aim
+        distance is the hand's horizontal distance to the object's back (the side away from the
+        zone), scaled by min(1, base-to-zone distance / zone radius); 0 without aim shaping."""
+        to_zone = physics.zone_pos()[:2] - base[:2]
+        dist = float(np.linalg.norm(to_zone))
+        if not self.cfg.task.push_aim_shaping or dist < 1e-9:
+            return dist, 0.0
+        back = base[:2] - to_zone / dist * physics.object_size()[0]
+        return dist, float(np.linalg.norm(physics.ee_pos()[:2] - back)) * min(1.0, dist / self.cfg.task.zone_radius)
 
     def aim_distance(self, physics) -> float:
-        """The hand's horizontal distance to the object's back (the side away from the zone),
-        scaled by min(1, base-to-zone distance / zone radius)."""
-        base, zone = base_centre(physics.object_corners())[:2], physics.zone_pos()[:2]
-        dist = float(np.linalg.norm(zone - base))
-        if dist < 1e-9:
-            return 0.0
-        radius, _ = physics.object_size()
-        back = base - (zone - base) / dist * radius
-        return float(np.linalg.norm(physics.ee_pos()[:2] - back)) * min(1.0, dist / self.cfg.task.zone_radius)
+        return self.potentials(physics, base_centre(physics.object_corners()))[1]
 
     def after_step(self, physics):
         t = self.cfg.task
@@ -85,8 +84,7 @@ class PushTask(GripperTask):
         base = base_centre(corners)
         upright = tilt <= t.upright_max_deg
         placed = upright and within_zone(base - physics.zone_pos(), t.zone_radius)
-        dist = self.distance_to_zone(physics)
-        aim = self.aim_distance(physics) if t.push_aim_shaping else 0.0
+        dist, aim = self.potentials(physics, base)
         self._reward = ((t.reward_push if placed else 0.0) + t.push_shaping * (self._zone_dist - dist)
                         + t.push_aim_shaping * (self._aim_dist - aim))
         self._zone_dist, self._aim_dist = dist, aim
