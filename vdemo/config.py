@@ -89,15 +89,17 @@ class EmbodimentConfig:
     pad_half_width: list[float] = field(default_factory=lambda: [0.008, 0.0125])  # 0.011
     pad_half_length: list[float] = field(default_factory=lambda: [0.008, 0.02])  # 0.02
     palm_half_x: list[float] = field(default_factory=lambda: [0.045, 0.11])  # 0.045, along closing
-    palm_half_y: list[float] = field(default_factory=lambda: [0.02, 0.035])  # 0.02
+    # across the closing axis; the hands (arm.hand_extents): Panda 0.032, 2F-85 0.0375
+    palm_half_y: list[float] = field(default_factory=lambda: [0.02, 0.04])  # 0.02
     # pad top to palm face; deep hands (the 2F-85's links are 20 mm behind its pad centre, its
     # base 41 mm) with short pads leave room to push an object past the pads
     depth_margin: list[float] = field(default_factory=lambda: [0.002, 0.04])  # 0.01
     pad_friction: list[float] = field(default_factory=lambda: [0.6, 1.2])  # 1.0
     finger_force: list[float] = field(default_factory=lambda: [35.0, 80.0])  # 60 N
     hand_mass: list[float] = field(default_factory=lambda: [0.6, 1.6])  # 1.0 kg
-    # weld time constant (s): how far the hand trails its target, 1.9-9.7 mm at M_P; the arms
-    # trail theirs by 3-8 mm (Panda descending at M_P: 8 mm), the training gripper by 1.9
+    # weld time constant (s): how far the hand trails its target, 1.9-9.7 mm at M_P. The arms'
+    # servos trailed 3-8 mm before runtime.motion.velocity_feedforward; with it the Panda trails
+    # 0.5-0.6 mm (traced, pushes), the Gen3's IK ~7 mm; the training gripper 1.9
     weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.06])  # 0.02
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
 
