@@ -216,22 +216,3 @@ def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
     assert trail[True] < 0.1 * trail[False], trail
     if name == "panda":
         assert hand[True] < 0.0002 and hand[False] > 0.005, hand
-
-
-@pytest.mark.parametrize("name", ["panda", "gen3_2f85"])
-def test_a_skill_target_is_where_the_pads_midpoint_goes_while_the_hand_closes(name):
-    """The 2F-85's pads' midpoint moves 12.9 mm along the approach axis as its linkage closes;
-    the skill's target names the pads' midpoint, so the arm moves the site to keep it there."""
-    from vdemo.deploy.adapter import SkillAdapter, SkillFrame
-
-    cyl = sample_object("cylinder", np.random.default_rng(1))
-    robot, model, data = scene(compose_robot_config(name), [("target", cyl, (0.8, 0.3))])
-    drive(robot, model, data, np.array([0.5, 0.0, 0.25]))
-    adapter = SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=cyl.half_extents,
-                           grasp_type="top", frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
-                           max_rotation_deg=1.0, control_timestep=0.05)
-    target = adapter.frame.pos_out(adapter.target_pos)
-    for _ in range(20):
-        adapter.apply(np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32))  # close, hold still
-    assert robot.gripper_commanded_closed()
-    assert np.linalg.norm(robot.ee_point() - target) < 0.002

@@ -140,8 +140,7 @@ class SkillAdapter:
         self.target_quat = q / np.linalg.norm(q)
         self.closing = close
         self.robot.command_gripper(close)
-        body_quat = self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat))
-        site = self.robot.site_for_ee_point(self.frame.pos_out(self.target_pos), body_quat)
-        err = self.robot.solve_ik(site, body_quat, self.dt)
+        err = self.robot.solve_ik(self.frame.pos_out(self.target_pos),
+                                  self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat)), self.dt)
         self.robot.step(self.substeps)
         return err

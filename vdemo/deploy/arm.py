@@ -251,15 +251,6 @@ class Robot:
         right = np.mean([x[g] for g in self.ids.right_pads], axis=0)
         return 0.5 * (left + right)
 
-    def site_for_ee_point(self, pos: np.ndarray, body_quat: np.ndarray) -> np.ndarray:
-        """The EE-site position that puts the pads' midpoint (``ee_point``) at ``pos`` with
-        ee_body at ``body_quat``. The site is fixed in the hand; the pads' midpoint is not where
-        fingers close on a linkage (the 2F-85's moves 12.9 mm along the approach axis as it
-        closes, the Panda's 0.3 mm), while the skills command the pads' midpoint."""
-        site, _ = self.site_pose()
-        local = self.data.xmat[self.ids.ee_body].reshape(3, 3).T @ (site - self.ee_point())
-        return np.asarray(pos, float) + geo.quat_to_mat(body_quat) @ local
-
     def site_pose(self) -> tuple[np.ndarray, np.ndarray]:
         pos = self.data.site_xpos[self.ids.ee_site].copy()
         quat = np.empty(4)
