@@ -95,11 +95,15 @@ def test_a_tipped_or_lifted_object_fails(env, pose, failure):
 def test_the_scripted_operator_pushes_through_the_teleop_mapping():
     cfg = load_config(["task=push", "stage=random_height"])
     env = make_env(cfg)
-    outcomes = []
+    outcomes, turns = [], []
     for seed in range(1, 11):
         ep = operator_episode(env, ScriptedOperator("push", seed=seed), cfg, seed=seed)
         outcomes.append(bool(ep[-1]["next", "success"].item()))
+        quats = ep["target_pose"][:, 3:7].numpy().astype(np.float64)
+        turns.append(max(np.rad2deg(geo.quat_angle(geo.quat_mul(geo.quat_conj(quats[0]), q))) for q in quats))
     assert all(outcomes), outcomes
+    # the closed hand is the same under a half turn: never more than a quarter turn to the push yaw
+    assert max(turns) <= 91.0, turns
 
 
 def test_bad_push_ranges_name_their_key():

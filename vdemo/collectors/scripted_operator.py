@@ -112,7 +112,7 @@ class ScriptedOperator(Operator):
         # the pads' width (the y axis) along the push: the closed pads' edges and the palm's
         # long side lead, a broad face that keeps a cylinder in front of the hand (with the
         # closing axis along the push, the palm's end struck tall objects high: 10 of 100 tipped)
-        quat = _push_quat(u)
+        quat = _push_quat(u, self.ctrl.quat)
         z = float(np.clip(0.4 * top, *PUSH_HEIGHT))
         behind = centre - u * (radius + PUSH_LEAD + 0.03)
         end = f["zone_pos"][:2] - u * (radius + PUSH_LEAD)
@@ -142,7 +142,7 @@ class ScriptedOperator(Operator):
         u = to_zone / dist
         self.push_u, self.push_centre = u, centre
         contact = centre - u * (radius + PUSH_LEAD - min(PUSH_DEPTH, dist))
-        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u), True, terminal=True, speed=PUSH_SPEED)
+        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u, self.ctrl.quat), True, terminal=True, speed=PUSH_SPEED)
 
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
@@ -186,6 +186,12 @@ class ScriptedOperator(Operator):
         return self.ctrl
 
 
-def _push_quat(u: np.ndarray) -> np.ndarray:
-    """The hand pointing down with its y axis along the push direction ``u`` (xy)."""
-    return geo.axis_angle_quat([0, 0, 1], float(np.arctan2(u[1], u[0])) - np.pi / 2)
+def _push_quat(u: np.ndarray, near: np.ndarray) -> np.ndarray:
+    """The hand pointing down with its y axis along the push direction ``u`` (xy): of the two
+    such yaws, the one nearer ``near``'s. The closed hand is the same under a half turn, and
+    turning to the other one took up to 120 of the 400 decisions at the operator's turn rate."""
+    yaw = float(np.arctan2(u[1], u[0])) - np.pi / 2
+    R = geo.quat_to_mat(near)
+    if abs(np.angle(np.exp(1j * (yaw - np.arctan2(R[1, 0], R[0, 0]))))) > np.pi / 2:
+        yaw += np.pi
+    return geo.axis_angle_quat([0, 0, 1], yaw)
