@@ -216,3 +216,13 @@ def test_velocity_feedforward_keeps_the_joints_on_their_moving_targets(name):
     assert trail[True] < 0.1 * trail[False], trail
     if name == "panda":
         assert hand[True] < 0.0002 and hand[False] > 0.005, hand
+
+
+def test_the_servo_feed_forward_keeps_the_pandas_hand_on_a_moving_target():
+    from vdemo.deploy.tracking import tracking_trail
+
+    rcfg = compose_robot_config("panda")
+    off, on = tracking_trail(rcfg, feedforward=False), tracking_trail(rcfg, feedforward=True)
+    assert all(off[a][0] > 0.005 for a in off)  # the servo's lag, (kd + damping) / kp x 0.1 m/s
+    assert all(trail - ik < 0.001 for trail, ik in on.values())  # what is left is the IK's own
+    assert all(on[a][0] < off[a][0] for a in on)

@@ -97,10 +97,11 @@ class EmbodimentConfig:
     pad_friction: list[float] = field(default_factory=lambda: [0.6, 1.2])  # 1.0
     finger_force: list[float] = field(default_factory=lambda: [35.0, 80.0])  # 60 N
     hand_mass: list[float] = field(default_factory=lambda: [0.6, 1.6])  # 1.0 kg
-    # weld time constant (s): how far the hand trails its target, 1.9-9.7 mm at M_P. The arms'
-    # servos trailed 3-8 mm before runtime.motion.velocity_feedforward; with it the Panda trails
-    # 0.5-0.6 mm (traced, pushes), the Gen3's IK ~7 mm; the training gripper 1.9
-    weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.06])  # 0.02
+    # weld time constant (s): how far the hand trails its target at M_P (0.02 s: 1.9 mm, 0.06 s:
+    # 9.7 mm). The arms' servos trailed 3-8 mm before runtime.motion.velocity_feedforward; with
+    # it, in free motion at 0.1 m/s, the Panda 0.3-2.5 mm, the Gen3 0.2-0.3 mm (docs/results.md).
+    # 0.02-0.06 until 2026-12-17, where the push skill fell to 18 %
+    weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.03])  # 0.02
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
 
 
