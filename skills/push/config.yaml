@@ -33,7 +33,7 @@ task:
   grasp_states: data/grasp_states/scripted
   stage_phases:
     random_height:
-    - name: ppo_bc_aim_3
+    - name: ppo_bc_emb_2
       frames: 1600000
       lr: 0.0001
       gail: false
@@ -118,7 +118,7 @@ env:
     force_threshold: 5.0
     release_patience: 3
   embodiment:
-    enabled: false
+    enabled: true
     pad_half_width:
     - 0.008
     - 0.0125
@@ -130,7 +130,7 @@ env:
     - 0.11
     palm_half_y:
     - 0.02
-    - 0.035
+    - 0.04
     depth_margin:
     - 0.002
     - 0.04
@@ -145,7 +145,7 @@ env:
     - 1.6
     weld_timeconst:
     - 0.02
-    - 0.06
+    - 0.03
     point_pad_fraction: 0.3
 render:
   width: 640
@@ -227,7 +227,7 @@ preset:
   max_phase_frames: null
 resume: false
 overwrite: false
-init_from: /work/main/runs/push/p4/final.pt
+init_from: /work/main/runs/push/emb1/final.pt
 seed: 0
 num_envs: 1
 recipe:
