@@ -17,7 +17,8 @@ from vdemo.deploy_config import compose_robot_config
 
 def main(argv: list[str]) -> None:
     opts = parse_options(argv, ("robots", "speed"))
-    robots = list(opts.get("robots", ["panda", "gen3_2f85", "panda_2f85"]))
+    robots = opts.get("robots", ["panda", "gen3_2f85", "panda_2f85"])
+    robots = [robots] if isinstance(robots, str) else list(robots)  # robots=panda names one
     speed = opts.get("speed", 0.1)
     if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not 0 < speed <= 1:
         raise ConfigError(f"speed={speed!r}: a speed in m/s, in (0, 1]")

@@ -279,7 +279,7 @@ def test_a_launcher_key_that_does_not_exist_is_refused_before_any_job(tmp_path, 
 
 
 def test_bench_tracking_prints_each_robots_trail_and_refuses_a_bad_speed():
-    out = run("scripts/bench_tracking.py", "robots=[panda]")
+    out = run("scripts/bench_tracking.py", "robots=panda")
     assert out.returncode == 0, out.stderr
     rows = [line for line in out.stdout.splitlines() if line.startswith("panda")]
     assert len(rows) == 2 and rows[0].split()[1] == "off" and rows[1].split()[1] == "on"
