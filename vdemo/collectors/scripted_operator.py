@@ -142,7 +142,8 @@ class ScriptedOperator(Operator):
         u = to_zone / dist
         self.push_u, self.push_centre = u, centre
         contact = centre - u * (radius + PUSH_LEAD - min(PUSH_DEPTH, dist))
-        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u, self.ctrl.quat), True, terminal=True, speed=PUSH_SPEED)
+        return Waypoint(np.array([*contact, wp.pos[2]]), _push_quat(u, self.ctrl.quat), True, terminal=True,
+                        speed=PUSH_SPEED)
 
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
@@ -192,6 +193,6 @@ def _push_quat(u: np.ndarray, near: np.ndarray) -> np.ndarray:
     turning to the other one took up to 120 of the 400 decisions at the operator's turn rate."""
     yaw = float(np.arctan2(u[1], u[0])) - np.pi / 2
     R = geo.quat_to_mat(near)
-    if abs(np.angle(np.exp(1j * (yaw - np.arctan2(R[1, 0], R[0, 0]))))) > np.pi / 2:
+    if np.cos(yaw - np.arctan2(R[1, 0], R[0, 0])) < 0.0:  # more than a quarter turn away
         yaw += np.pi
     return geo.axis_angle_quat([0, 0, 1], yaw)
