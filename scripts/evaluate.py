@@ -5,6 +5,7 @@
     python scripts/evaluate.py skill=place grasp_states=skills/place/grasp_states
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
     python scripts/evaluate.py skill=grasp_and_lift embodiment=random   (gripper bodies drawn per episode)
+    python scripts/evaluate.py skill=grasp_and_lift start=overhead   (every grasp over the object; start=spawn: none)
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
@@ -23,8 +24,9 @@ from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
-           "save", "embodiment")
+           "save", "embodiment", "start")
 EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
+STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
 
 
 def output_path(opts, source: Path) -> Path:
@@ -56,7 +58,14 @@ def main(argv: list[str]) -> None:
     embodiment = opts.get("embodiment", "trained")
     if embodiment not in EMBODIMENTS:
         raise ConfigError(f"embodiment={embodiment}: choose one of {', '.join(EMBODIMENTS)}")
+    start = opts.get("start", "trained")
+    if start not in STARTS:
+        raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))
+    if start != "trained":  # env.world.overhead_fraction
+        if cfg.task.name != "grasp":
+            raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
+        cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
     if embodiment != "trained":  # the skill's own ranges (the defaults for skills trained before they existed)
         cfg.env.embodiment.enabled = embodiment == "random"
     states = None

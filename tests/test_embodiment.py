@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from vdemo.config import ConfigError
+from vdemo.envs.embodiment import apply_embodiment
 from vdemo.envs.make import make_dm_env
 from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF
 
@@ -50,6 +51,31 @@ def test_off_keeps_the_training_gripper_and_draws_nothing(make_cfg):
     assert env.task.embodiment is None
 
 
+def test_a_training_fraction_gives_back_the_training_gripper(make_cfg):
+    """With training_fraction, some episodes run the model's own body again after a draw
+    changed it, and the share follows the setting."""
+    fresh = _body(make_dm_env(make_cfg("task=grasp"), seed=0).physics)
+    cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.training_fraction=0.5")
+    env = make_dm_env(cfg, seed=1)
+    own = []
+    for _ in range(24):
+        env.reset()
+        body = _body(env.physics)
+        own.append(body == pytest.approx(fresh))
+    assert 6 <= sum(own) <= 18  # both kinds of episode, about half each
+    assert any(not a and b for a, b in zip(own, own[1:]))  # the own body again after a draw
+    m, ids = env.physics.model.ptr, env.physics._ids()
+    ref = make_dm_env(make_cfg("task=grasp"), seed=0).physics.model.ptr
+    apply_embodiment(env.physics, env.task._own_embodiment)
+    hand = [ids["left_pad"], ids["right_pad"], ids["palm"]]  # the object is resized every episode
+    for name in ("geom_size", "geom_pos", "geom_rbound", "geom_aabb", "geom_type", "geom_friction"):
+        assert np.allclose(getattr(m, name)[hand], getattr(ref, name)[hand]), name
+    for name in ("body_mass", "body_inertia"):
+        assert np.allclose(getattr(m, name)[ids["base"]], getattr(ref, name)[ids["base"]]), name
+    assert np.allclose(m.actuator_forcerange, ref.actuator_forcerange)
+    assert np.allclose(m.eq_solref, ref.eq_solref)
+
+
 def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
     """The palm's new size is what the collision sees: a wide palm lowered beside the object
     touches it, the training palm does not."""
@@ -69,7 +95,8 @@ def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
 
 
 @pytest.mark.parametrize("key, value", [("pad_half_width", "[0.02,0.01]"), ("finger_force", "[0,10]"),
-                                        ("point_pad_fraction", "1.5")])
+                                        ("point_pad_fraction", "1.5"),
+                                        ("training_fraction", "-0.1")])
 def test_a_bad_range_names_its_key(make_cfg, key, value):
     with pytest.raises(ConfigError, match=f"env.embodiment.{key}"):
         make_cfg("task=grasp", f"env.embodiment.{key}={value}")

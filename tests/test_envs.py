@@ -222,6 +222,44 @@ def test_gripper_spawns_clear_above_tall_objects(make_cfg):
         assert dm.physics.ee_pos()[2] >= top + 0.05 - 0.005  # the weld settles within mm
 
 
+def test_overhead_starts_put_the_hand_over_the_object(make_cfg):
+    """env.world.overhead_fraction: the hand starts as a deployed pickUp does, within the
+    radius of the object's axis and the clearance above its top; at 0 nothing changes."""
+    dm = make_dm_env(make_cfg("env.world.overhead_fraction=1.0", "env.world.overhead_radius=0.04",
+                              "env.world.overhead_clearance=[0.06,0.09]"), seed=2)
+    for _ in range(20):
+        dm.reset()
+        ee, obj = dm.physics.ee_pos(), dm.physics.object_pose()[0]
+        assert np.hypot(*(ee - obj)[:2]) <= 0.04 + 0.003  # the weld settles within mm
+        assert 0.06 - 0.005 <= ee[2] - 2 * dm.task.start_height <= 0.09 + 0.005
+    far = make_dm_env(make_cfg(), seed=2)
+    dists = []
+    for _ in range(20):
+        far.reset()
+        dists.append(np.hypot(*(far.physics.ee_pos() - far.physics.object_pose()[0])[:2]))
+    assert np.median(dists) > 0.06  # from the spawn region the hand mostly starts off to the side
+
+
+def test_overhead_fraction_zero_keeps_seeded_episodes(make_cfg):
+    def starts(*overrides):
+        dm = make_dm_env(make_cfg(*overrides), seed=3)
+        out = []
+        for _ in range(3):
+            dm.reset()
+            out.append(dm.physics.data.qpos.copy())
+        return out
+
+    for a, b in zip(starts(), starts("env.world.overhead_fraction=0.0", "env.world.overhead_radius=0.2")):
+        assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("key, value", [("overhead_fraction", "1.5"), ("overhead_clearance", "[0.1,0.05]"),
+                                        ("overhead_radius", "-0.1")])
+def test_a_bad_overhead_start_names_its_key(make_cfg, key, value):
+    with pytest.raises(ConfigError, match=f"env.world.{key}"):
+        make_cfg(f"env.world.{key}={value}")
+
+
 def test_spawn_clearance_that_leaves_no_room_is_an_error(make_cfg):
     with pytest.raises(ConfigError, match="spawn_clearance"):
         make_cfg("stage.object_height=[0.2,0.3]", "env.world.spawn_clearance=0.1")

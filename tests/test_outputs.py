@@ -44,6 +44,15 @@ def test_evaluate_keeps_the_skills_figure_unless_saved(skills_copy):
     assert json.loads((skills_copy / "grasp_and_lift" / "evaluation.json").read_text())["top"]["episodes"] == 1
 
 
+def test_evaluate_starts_grasps_over_the_object_when_asked(tmp_path):
+    out = run("scripts/evaluate.py", "skill=grasp_and_lift", "episodes=2", "seeds=1", "start=overhead",
+              f"out={tmp_path / 'ev.json'}")
+    assert out.returncode == 0, out.stderr
+    assert json.loads((tmp_path / "ev.json").read_text())["side"]["episodes"] == 2
+    place = run("scripts/evaluate.py", "skill=place", "episodes=1", "seeds=1", "start=overhead")
+    assert place.returncode != 0 and "start=overhead: only grasp skills" in place.stderr, place.stderr[-500:]
+
+
 def test_evaluate_draws_the_gripper_when_asked(tmp_path):
     out = run("scripts/evaluate.py", "skill=grasp_and_lift", "episodes=2", "seeds=1", "embodiment=random",
               f"out={tmp_path / 'ev.json'}")
@@ -55,7 +64,8 @@ def test_evaluate_draws_the_gripper_when_asked(tmp_path):
                                         ("episodes=0", "episodes=0 must be >= 1"),
                                         ("seeds=0", "seeds=0 must be >= 1"),
                                         ("first_seed=abc", "first_seed='abc' must be an integer"),
-                                        ("embodiment=wobbly", "embodiment=wobbly: choose one of trained, random")])
+                                        ("embodiment=wobbly", "embodiment=wobbly: choose one of trained, random"),
+                                        ("start=sideways", "start=sideways: choose one of trained, spawn, overhead")])
 def test_evaluate_checks_its_options_before_any_episode(arg, match):
     out = run("scripts/evaluate.py", "skill=grasp_and_lift", arg)
     assert out.returncode != 0

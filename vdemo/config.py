@@ -60,6 +60,13 @@ class WorldConfig:
     # grasp: the spawn's floor rises to this far above the object's top (ours: the paper's
     # floor of 0.15 m already clears its objects <= 0.14 m; taller ones would start in the hand)
     spawn_clearance: float = 0.01
+    # grasp: a share of episodes whose hand starts over the object, as a deployed pickUp does
+    # (the hand where the move to the object's cell left it, runtime.pick.approach_clearance
+    # above the top); from the spawn region the hand starts over the object in few episodes,
+    # and the packaged side grasp descended while still turning from there (docs/results.md)
+    overhead_fraction: float = 0.0
+    overhead_clearance: list[float] = field(default_factory=lambda: [0.05, 0.12])  # m above the top
+    overhead_radius: float = 0.06  # m, at most this far from the object's axis horizontally
     # Object area on the table (paper: 0.6 x 0.297 m).
     object_low: list[float] = field(default_factory=lambda: [-0.3, -0.1485])
     object_high: list[float] = field(default_factory=lambda: [0.3, 0.1485])
@@ -103,6 +110,9 @@ class EmbodimentConfig:
     # 0.02-0.06 until 2026-12-17, where the push skill fell to 18 %
     weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.03])  # 0.02
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
+    # share of episodes with the training gripper's own body, not drawn: a fine-tune that
+    # saw only drawn bodies lost success on the training gripper (docs/results.md)
+    training_fraction: float = 0.0
 
 
 @dataclass
@@ -455,6 +465,7 @@ def _embodiment(cfg: DictConfig) -> None:
                          ("weld_timeconst", 0.005, 0.2)):
         _interval(cfg, f"{key}.{name}", lo, hi)
     _range(cfg, f"{key}.point_pad_fraction", 0.0, 1.0)
+    _range(cfg, f"{key}.training_fraction", 0.0, 1.0)
 
 
 def validate(cfg: DictConfig) -> None:
@@ -484,6 +495,9 @@ def validate(cfg: DictConfig) -> None:
     _grasp_types(cfg, "stage.focus.grasp_types")
     _box(cfg, "env.world.gripper_low", "env.world.gripper_high", 3)
     _range(cfg, "env.world.spawn_clearance", 0.0, 0.2)
+    _range(cfg, "env.world.overhead_fraction", 0.0, 1.0)
+    _interval(cfg, "env.world.overhead_clearance", 0.0, 0.3)
+    _range(cfg, "env.world.overhead_radius", 0.0, 0.3)
     tallest = max(cfg.stage.object_height[1], cfg.stage.focus.object_height[1] if cfg.stage.focus.fraction > 0 else 0.0)
     if tallest + cfg.env.world.spawn_clearance > cfg.env.world.gripper_high[2]:
         raise ConfigError(f"objects up to {tallest} m leave no spawn height under env.world.gripper_high[2]="

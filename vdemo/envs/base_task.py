@@ -16,7 +16,7 @@ from dm_env import specs
 from omegaconf import OmegaConf
 
 from vdemo import geometry as geo
-from vdemo.envs.embodiment import apply_embodiment, sample_embodiment
+from vdemo.envs.embodiment import apply_embodiment, read_embodiment, sample_embodiment
 from vdemo.envs.observations import Layout
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)
@@ -52,6 +52,7 @@ class GripperTask(base.Task):
         self.failure = ""
         self._reward = 0.0
         self.embodiment = None  # the episode's draw when env.embodiment.enabled
+        self._own_embodiment = None
 
     # ---- dm_control Task API -----------------------------------------------------
     def action_spec(self, physics):
@@ -88,10 +89,19 @@ class GripperTask(base.Task):
 
     # ---- shared pieces -------------------------------------------------------------
     def draw_embodiment(self, physics) -> None:
-        """A new gripper body for this episode (``env.embodiment``); off: the model's own."""
-        if self.cfg.env.embodiment.enabled:
+        """A new gripper body for this episode (``env.embodiment``); off: the model's own.
+        A ``training_fraction`` share of episodes gets the training gripper's own body back, so
+        a fine-tune keeps seeing the body its skill was trained on."""
+        e = self.cfg.env.embodiment
+        if not e.enabled:
+            return
+        if self._own_embodiment is None:  # read before the first draw changes the model
+            self._own_embodiment = read_embodiment(physics)
+        if e.training_fraction > 0 and self.random.uniform() < e.training_fraction:
+            self.embodiment = self._own_embodiment
+        else:
             self.embodiment = sample_embodiment(self.random, self.cfg)
-            apply_embodiment(physics, self.embodiment)
+        apply_embodiment(physics, self.embodiment)
 
     def start_episode(self, physics, ee_pos, quat, opening: float) -> None:
         self.success, self.failure = False, ""

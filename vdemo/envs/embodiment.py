@@ -51,6 +51,20 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     return Embodiment(**drawn, point_pads=bool(random.uniform() < e.point_pad_fraction))
 
 
+def read_embodiment(physics) -> Embodiment:
+    """The body ``physics``'s model has now (before any draw: the training gripper's own)."""
+    m, ids = physics.model.ptr, physics._ids()
+    pad, palm = ids["left_pad"], ids["palm"]
+    return Embodiment(
+        pad_half_width=float(m.geom_size[pad, 1]), pad_half_length=float(m.geom_size[pad, 2]),
+        palm_half_x=float(m.geom_size[palm, 0]), palm_half_y=float(m.geom_size[palm, 1]),
+        depth_margin=float(m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2]),
+        pad_friction=float(m.geom_friction[pad, 0]),
+        finger_force=float(m.actuator_forcerange[ids["actuators"][0], 1]),
+        hand_mass=float(m.body_mass[ids["base"]]), weld_timeconst=float(m.eq_solref[ids["weld"], 0]),
+        point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID))
+
+
 def apply_embodiment(physics, e: Embodiment) -> None:
     """Write ``e`` into ``physics``'s model; the caller runs ``mj_setConst`` (``set_object``)."""
     m, ids = physics.model.ptr, physics._ids()

@@ -43,12 +43,20 @@ class GraspTask(GripperTask):
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
         spawn = self.sample_gripper_position(min_height=height + w.spawn_clearance)
+        if w.overhead_fraction > 0 and self.random.uniform() < w.overhead_fraction:
+            spawn = self._overhead_start(xy, height)
         self.start_episode(physics, spawn, [1, 0, 0, 0], FINGER_TRAVEL)
         physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
         self.start_height = height / 2
         self.g_signal = self.grasped = False
         self._lost = 0
         self._reward = 0.0
+
+    def _overhead_start(self, xy, height: float) -> np.ndarray:
+        """Over the object (``env.world.overhead_*``), uniform in a disc about its axis."""
+        w = self.cfg.env.world
+        r, a = w.overhead_radius * np.sqrt(self.random.uniform()), self.random.uniform(-np.pi, np.pi)
+        return np.array([xy[0] + r * np.cos(a), xy[1] + r * np.sin(a), height + self.random.uniform(*w.overhead_clearance)])
 
     def _height_range(self, stage):
         focus = stage.focus
