@@ -68,6 +68,7 @@ def main(argv: list[str]) -> None:
         cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
     if embodiment != "trained":  # the skill's own ranges (the defaults for skills trained before they existed)
         cfg.env.embodiment.enabled = embodiment == "random"
+        cfg.env.embodiment.training_fraction = 0.0  # random: every episode drawn
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
         from vdemo.envs.grasp_states import load_grasp_states
