@@ -63,7 +63,8 @@ class WorldConfig:
     # grasp: a share of episodes whose hand starts over the object, as a deployed pickUp does
     # (the hand where the move to the object's cell left it, runtime.pick.approach_clearance
     # above the top); from the spawn region the hand starts over the object in few episodes,
-    # and the packaged side grasp descended while still turning from there (docs/results.md)
+    # and from there, with a hand as stiff as the arms', the packaged side grasp fails half
+    # its episodes (docs/results.md, "Side grasps without the descent hold")
     overhead_fraction: float = 0.0
     overhead_clearance: list[float] = field(default_factory=lambda: [0.05, 0.12])  # m above the top
     overhead_radius: float = 0.06  # m, at most this far from the object's axis horizontally

@@ -3,10 +3,11 @@
 A skill learned on one gripper learns that gripper's body: with the Panda's 0.21 m hand it
 lowered the hand while still turning it and landed on the object, with its 17 mm pads it
 closed off centre, and without the servo feed-forward the arms trailed their targets 2-4x
-further than the training gripper, with it they are stiffer than its soft weld, which stops
-on an object's top where an arm does not (docs/results.md). Drawing pad size and contact model, the palm behind the fingers, friction, grip
-force, hand mass and the weld's time constant from ranges that cover the deployed hands
-makes the skill carry the transfer instead of runtime rules.
+further than the training gripper; with it they are stiffer than its soft weld, which stops
+on an object's top where an arm does not (docs/results.md). Drawing pad size and contact
+model, the palm behind the fingers, friction, grip force, hand mass and the weld's time
+constant from ranges that cover the deployed hands makes the skill carry the transfer
+instead of runtime rules.
 
 The draw writes the compiled model's arrays (sizes, positions, bounding volumes, types,
 friction, force limits, mass) and leaves ``mj_setConst`` to the object resize that follows
