@@ -41,6 +41,25 @@ def test_layout_mismatch_is_a_clear_error(grasp_demos):
         DemoDataset(out, PLACE_LAYOUT)
 
 
+def test_velocity_mismatch_is_a_clear_error(grasp_demos):
+    out, _ = grasp_demos
+    assert DemoDataset(out, GRASP_LAYOUT, velocity="instantaneous").velocity == "instantaneous"
+    with pytest.raises(DatasetError, match="instantaneous velocities, the env observes decision_mean"):
+        DemoDataset(out, GRASP_LAYOUT, velocity="decision_mean")
+
+
+def test_decision_mean_demos_record_their_velocity(tmp_path):
+    from vdemo.config import load_config
+
+    out = tmp_path / "grasp_dm"
+    record(load_config(["task=grasp", "stage=random_height", "demos.n=1", "demos.top_fraction=0",
+                        "env.velocity=decision_mean", f"demos.out={out}"]))
+    ds = DemoDataset(out, GRASP_LAYOUT, velocity="decision_mean")
+    obs = ds.episode(0)["next", "observation"].numpy()
+    ee, lin = obs[:, GRASP_LAYOUT.slice("ee_pos")], obs[:, GRASP_LAYOUT.slice("gripper_linvel")]
+    assert np.allclose(lin[1:], (ee[1:] - ee[:-1]) / 0.05, atol=1e-4)
+
+
 def test_corrupt_episode_is_a_clear_error(grasp_demos, tmp_path):
     import shutil
 

@@ -70,6 +70,24 @@ def test_adapter_observation_layouts_equal_training(scene):
     assert np.allclose(grasp.target_pos - before, [0.005, 0, 0])
 
 
+def test_adapter_decision_mean_velocities_are_the_hands_displacement(scene):
+    """A skill trained with env.velocity=decision_mean sees the arm's last decision's
+    displacement over its duration, in the skill frame; zero on the operator's first decision."""
+    robot, model, data, obj = scene
+    frame = SkillFrame((0.5, 0.0), 0.3)
+    grasp = SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
+                         grasp_type="side", frame=frame, max_translation=0.005, max_rotation_deg=1.0,
+                         control_timestep=0.05, velocity="decision_mean")
+    f = GRASP_LAYOUT.unpack(grasp.observation())
+    assert not f["gripper_linvel"].any() and not f["gripper_angvel"].any() and not f["object_linvel"].any()
+    for _ in range(3):
+        before = frame.pos_in(robot.ee_point())
+        grasp.apply(np.array([0.0, 0.004, -0.003, 1, 0, 0, 0, 0], np.float32))
+        f = GRASP_LAYOUT.unpack(grasp.observation())
+    assert np.allclose(f["gripper_linvel"], (frame.pos_in(robot.ee_point()) - before) / 0.05, atol=1e-5)
+    assert np.linalg.norm(f["gripper_linvel"]) > 0.05  # the arm moved about 5 mm in the decision
+
+
 def test_missing_frame_in_robot_config_is_a_clear_error():
     bad = OmegaConf.merge(RCFG, {"ee_body": "flange"})
     with pytest.raises(RobotConfigError, match="ee_body 'flange'"):

@@ -19,6 +19,7 @@ CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place", "push")
 GRASP_TYPES = ("top", "side")
 UPDATE_DTYPES = ("auto", "float32", "bfloat16")
+VELOCITIES = ("instantaneous", "decision_mean")  # vdemo/envs/velocity.py
 
 
 def repo_path(path: str | Path) -> Path:
@@ -123,6 +124,11 @@ class EnvConfig:
     world: WorldConfig = field(default_factory=WorldConfig)
     grasp_signal: GraspSignalConfig = field(default_factory=GraspSignalConfig)
     embodiment: EmbodimentConfig = field(default_factory=EmbodimentConfig)
+    # What the observation's velocities mean (vdemo/envs/velocity.py): "instantaneous" at the
+    # decision's end, as the packaged skills were trained, or "decision_mean", the last
+    # decision's displacement over its duration, the same on the training gripper and an arm.
+    # A skill's own value is read from its training config at deployment.
+    velocity: str = "instantaneous"
 
 
 @dataclass
@@ -483,6 +489,8 @@ def validate(cfg: DictConfig) -> None:
             f"env.physics.control_timestep={cfg.env.physics.control_timestep} must be a "
             f"positive multiple of env.physics.timestep={cfg.env.physics.timestep}"
         )
+    if cfg.env.velocity not in VELOCITIES:
+        raise ConfigError(f"env.velocity={cfg.env.velocity!r} is unknown; choose one of {VELOCITIES}")
     _range(cfg, "env.action.max_translation", 1e-5, 0.1)
     _range(cfg, "env.action.max_rotation_deg", 1e-3, 45.0)
     _range(cfg, "env.grasp_signal.force_threshold", 0.0, None)

@@ -55,13 +55,16 @@ def _key(k) -> str:
 
 
 class DemoWriter:
-    def __init__(self, path: str | Path, task: str, layout: Layout, append: bool = False):
+    def __init__(self, path: str | Path, task: str, layout: Layout, append: bool = False,
+                 velocity: str = "instantaneous"):
         self.path = Path(path)
         existing = self.path / "episodes"
         if existing.is_dir() and any(p.name.isdigit() for p in existing.iterdir()) and not append:
             raise DatasetError(f"{self.path} already holds episodes; delete it, choose another "
                                "demos.out, or pass demos.append=true to add to it")
         info = {"format_version": FORMAT_VERSION, "task": task, "layout": layout.to_dict()}
+        if velocity != "instantaneous":  # datasets from before env.velocity hold instantaneous ones
+            info["velocity"] = velocity
         if (self.path / INFO).exists():
             old = json.loads((self.path / INFO).read_text())
             if old != info:
@@ -122,7 +125,7 @@ def _atomic_text(path: Path, text: str) -> None:
 
 
 class DemoDataset:
-    def __init__(self, path: str | Path, layout: Layout | None = None):
+    def __init__(self, path: str | Path, layout: Layout | None = None, velocity: str | None = None):
         self.path = Path(path)
         if not (self.path / INFO).is_file():
             raise DatasetError(f"{self.path} is not a demonstration dataset (no {INFO}); "
@@ -135,6 +138,9 @@ class DemoDataset:
             raise DatasetError(f"{self.path}: format_version {self.info.get('format_version')}, expected {FORMAT_VERSION}")
         if layout is not None:
             check_layout(self.info["layout"], layout, self.path)
+        if velocity is not None and self.velocity != velocity:
+            raise DatasetError(f"{self.path} holds {self.velocity} velocities, the env observes {velocity} ones "
+                               "(env.velocity); record demos with the same env.velocity")
         self.episodes = sorted(p for p in (self.path / "episodes").iterdir() if p.name.isdigit())
         if not self.episodes:
             raise DatasetError(f"{self.path} has no complete episode")
@@ -142,6 +148,11 @@ class DemoDataset:
     @property
     def task(self) -> str:
         return self.info["task"]
+
+    @property
+    def velocity(self) -> str:
+        """What the observations' velocities mean (``env.velocity`` when recorded)."""
+        return self.info.get("velocity", "instantaneous")
 
     def meta(self, i: int) -> dict:
         return json.loads((self.episodes[i] / EPISODE).read_text())

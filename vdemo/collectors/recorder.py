@@ -166,7 +166,7 @@ def _record(cfg, out: Path, frontend: Frontend, progress) -> RecordStats:
             sub.task.grasp_types = [kind]
         env = envs.setdefault(kind, make_env(sub))
         if writer is None:
-            writer = DemoWriter(out, task, env.dm_task.layout, append=d.append)
+            writer = DemoWriter(out, task, env.dm_task.layout, append=d.append, velocity=cfg.env.velocity)
         limit = d.max_attempts or 3 * wanted
         stats.attempts[kind] = stats.successes[kind] = stats.kept_early[kind] = 0
         while stats.kept(kind) < wanted and stats.attempts[kind] < limit:

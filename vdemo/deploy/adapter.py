@@ -16,6 +16,7 @@ import numpy as np
 from vdemo import geometry as geo
 from vdemo.envs.base_task import process_action
 from vdemo.envs.observations import LAYOUTS, observation_fields
+from vdemo.envs.velocity import DecisionVelocity
 
 # a grasp whose centring cannot finish (an arm at its limits) closes as the policy asked
 MAX_CENTRING_DECISIONS = 10
@@ -47,7 +48,7 @@ class SkillAdapter:
     def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
                  zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
                  control_timestep: float, descend_min_tilt_deg: float = 0.0, close_centring: float = 0.0,
-                 hold_when_grasped: bool = False):
+                 hold_when_grasped: bool = False, velocity: str = "instantaneous"):
         self.robot, self.model, self.data = robot, model, data
         self.layout = LAYOUTS[layout]
         self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj)
@@ -66,6 +67,8 @@ class SkillAdapter:
         self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
         self.target_pos = frame.pos_in(robot.ee_point())
         self.target_quat = frame.quat_in(robot.train_frame_quat())
+        # the skill's own env.velocity: the arm's velocities as it reads them, or per decision
+        self.velocity = DecisionVelocity() if velocity == "decision_mean" else None
 
     # ---- observation -----------------------------------------------------------------
     def grasped(self) -> bool:
@@ -86,12 +89,15 @@ class SkillAdapter:
 
     def observation(self) -> np.ndarray:
         pos, quat, lin, ang = self.object_state()
-        hlin, hang = self.robot.hand_velocity()
+        ee, gquat = self.frame.pos_in(self.robot.ee_point()), self.frame.quat_in(self.robot.train_frame_quat())
+        if self.velocity is None:
+            hlin, hang = (self.frame.vec_in(v) for v in self.robot.hand_velocity())
+        else:  # in the skill frame, fixed while the operator runs
+            (lin, ang), (hlin, hang) = self.velocity(float(self.data.time), ((pos, quat), (ee, gquat)))
         return self.layout.pack(observation_fields(
             self.layout, corners=geo.box_corners(pos, quat, self.half), object_pos=pos, object_quat=quat,
-            object_linvel=lin, object_angvel=ang, ee_pos=self.frame.pos_in(self.robot.ee_point()),
-            gripper_quat=self.frame.quat_in(self.robot.train_frame_quat()), gripper_linvel=self.frame.vec_in(hlin),
-            gripper_angvel=self.frame.vec_in(hang), grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone))
+            object_linvel=lin, object_angvel=ang, ee_pos=ee, gripper_quat=gquat, gripper_linvel=hlin,
+            gripper_angvel=hang, grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone))
 
     def tilt_deg(self) -> float:
         """Angle of the fingers' pointing direction from straight down."""

@@ -328,7 +328,7 @@ class Runtime:
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep,
+                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity,
                                descend_min_tilt_deg=self._side_band_deg(trained) if mode != "top" else 0.0,
                                close_centring=self.cfg.pick.top_close_centring if mode == "top" else 0.0,
                                hold_when_grasped=mode == "top" and self.cfg.pick.top_pick_holds_grip)
@@ -416,7 +416,7 @@ class Runtime:
                                zone_world=zone, frame=self._frame(zone[:2]),
                                max_translation=slow * trained.env.action.max_translation,
                                max_rotation_deg=slow * trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep)
+                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity)
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
 
@@ -463,7 +463,7 @@ class Runtime:
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="push", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=frame, max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep)
+                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity)
         count = [0]
 
         def done(a):

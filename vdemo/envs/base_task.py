@@ -18,6 +18,7 @@ from omegaconf import OmegaConf
 from vdemo import geometry as geo
 from vdemo.envs.embodiment import apply_embodiment, read_embodiment, sample_embodiment
 from vdemo.envs.observations import Layout
+from vdemo.envs.velocity import DecisionVelocity
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)
 
@@ -53,6 +54,7 @@ class GripperTask(base.Task):
         self._reward = 0.0
         self.embodiment = None  # the episode's draw when env.embodiment.enabled
         self._own_embodiment = None
+        self._velocity = DecisionVelocity() if cfg.env.velocity == "decision_mean" else None
 
     # ---- dm_control Task API -----------------------------------------------------
     def action_spec(self, physics):
@@ -106,6 +108,8 @@ class GripperTask(base.Task):
     def start_episode(self, physics, ee_pos, quat, opening: float) -> None:
         self.success, self.failure = False, ""
         physics.set_gripper_pose(ee_pos, quat, opening)
+        if self._velocity is not None:
+            self._velocity.reset()
         self.target_pos = np.array(ee_pos, np.float64)
         self.target_quat = np.array(quat, np.float64)
 
@@ -147,10 +151,13 @@ class GripperTask(base.Task):
     def scene_quantities(self, physics, grasped: bool) -> dict:
         """What ``observations.observation_fields`` needs, read from the training physics."""
         pos, quat = physics.object_pose()
-        lin, ang = physics.object_velocity()
-        glin, gang = physics.gripper_velocity()
+        ee, gquat = physics.ee_pos(), physics.gripper_quat()
+        if self._velocity is None:
+            (lin, ang), (glin, gang) = physics.object_velocity(), physics.gripper_velocity()
+        else:
+            (lin, ang), (glin, gang) = self._velocity(float(physics.data.time), ((pos, quat), (ee, gquat)))
         return dict(corners=physics.object_corners(), object_pos=pos, object_quat=quat, object_linvel=lin,
-                    object_angvel=ang, ee_pos=physics.ee_pos(), gripper_quat=physics.gripper_quat(),
+                    object_angvel=ang, ee_pos=ee, gripper_quat=gquat,
                     gripper_linvel=glin, gripper_angvel=gang, grasped=grasped)
 
     def observation_fields(self, physics) -> dict:

@@ -37,7 +37,7 @@ from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
 
 def load_demos(cfg, layout):
     path = repo_path(cfg.algo.demos or f"data/demos/{cfg.task.name}_scripted")
-    data = DemoDataset(path, layout)
+    data = DemoDataset(path, layout, velocity=cfg.env.velocity)
     scale, offset = move_affine(cfg.env.action.max_translation, cfg.env.action.max_rotation_deg)
 
     def to_policy_space(td):  # the demos' moves as the policy writes them
