@@ -191,3 +191,21 @@ def test_a_phase_that_is_not_whole_batches_ends_with_a_whole_batch_quietly(tmp_p
     assert not [w for w in caught if "divisible" in str(w.message)]
     df = pd.read_csv(tmp_path / "metrics.csv")
     assert list(df["frames"]) == [256, 512, 768]  # 600 frames: three 256-frame batches, as TorchRL collects them
+
+
+def test_grasp_types_that_observe_different_velocities_are_refused(tmp_path):
+    import shutil
+
+    import yaml
+
+    from conftest import ROOT
+    from vdemo.skills.policy import load_skill_policy
+
+    skill = tmp_path / "grasp_and_lift"
+    shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
+    top_config = skill / "top" / "config.yaml"
+    cfg = yaml.safe_load(top_config.read_text())
+    cfg["env"]["velocity"] = "decision_mean"
+    top_config.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(ValueError, match="top weights were trained with env.velocity=decision_mean"):
+        load_skill_policy(skill)

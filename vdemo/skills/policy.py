@@ -36,6 +36,17 @@ def _load_net(skill_dir: Path, folder: Path, artifacts: dict):
     return net
 
 
+def _same_observation(cfg, sub_config: Path, skill_dir: Path, grasp_type: str) -> None:
+    """Every grasp type's weights observe as the skill's config says (one adapter serves them)."""
+    if not sub_config.is_file():
+        return
+    own = config_from_dict(yaml.safe_load(sub_config.read_text())).env.velocity
+    if own != cfg.env.velocity:
+        raise ValueError(f"{skill_dir / SPEC}: the {grasp_type} weights were trained with env.velocity={own} "
+                         f"({sub_config}), the skill's config says {cfg.env.velocity}; package them from runs "
+                         "that observe the same velocities")
+
+
 def load_skill_policy(skill_dir: Path):
     """(actor, training config) from a packaged skill folder. A spec's
     ``implementation.by_grasp_type`` ({grasp type: sub-folder}) gives those grasp types
@@ -59,6 +70,7 @@ def load_skill_policy(skill_dir: Path):
         for t, sub in folders.items():
             if not (sub / artifacts["policy"]).is_file():
                 raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {sub}, which has no {artifacts['policy']}")
+            _same_observation(cfg, sub / (artifacts.get("config") or "config.yaml"), skill_dir, t)
         own = _load_net(skill_dir, skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
         actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts) if t in routes else own
                                            for t in GRASP_TYPES}))
