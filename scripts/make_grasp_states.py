@@ -27,8 +27,8 @@ def main(argv: list[str]) -> None:
             load_grasp_policy,
         )
 
-        policy, _ = load_grasp_policy(str(opts.policy))
-        records, episodes = collect_policy_grasp_states(policy, cfg, n, seed=int(cfg.seed) * 10_000)
+        policy, _, trained = load_grasp_policy(str(opts.policy))
+        records, episodes = collect_policy_grasp_states(policy, cfg, n, seed=int(cfg.seed) * 10_000, trained=trained)
         label = f"policy {opts.policy}"
     else:
         records, episodes = collect_grasp_end_states(cfg, n, seed=int(cfg.seed))

@@ -68,3 +68,19 @@ def test_packaged_skills_keep_the_velocities_they_were_trained_with():
 
     for skill in ("grasp_and_lift", "place", "push"):
         assert load_skill_policy(f"skills/{skill}")[1].env.velocity == "instantaneous"
+
+
+def test_place_starts_collect_a_grasp_policy_with_its_own_velocities(monkeypatch, make_cfg):
+    from vdemo.training import place_starts
+
+    class Built(Exception):
+        pass
+
+    def capture(cfg):
+        raise Built(cfg.env.velocity)
+
+    monkeypatch.setattr(place_starts, "policy_env", capture)
+    world = make_cfg("task=grasp")
+    with pytest.raises(Built, match="decision_mean"):
+        place_starts.collect_policy_grasp_states(None, world, 1, trained=make_cfg("task=grasp", "env.velocity=decision_mean"))
+    assert world.env.velocity == "instantaneous"  # the caller's config is left as it was

@@ -3,6 +3,7 @@ the grasp env and keep the end states of its successful grasps."""
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 from vdemo.config import ConfigError, load_config, repo_path
@@ -15,7 +16,13 @@ from vdemo.training import checkpoint as ckpt
 from vdemo.training.policy import deterministic_episode, load_policy, policy_env
 
 
-def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_episodes: int | None = None):
+def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_episodes: int | None = None,
+                                trained=None):
+    """Successful grasps of ``policy`` in ``grasp_cfg``'s world; ``trained`` (the policy's own
+    training config) sets what the observation's velocities mean (``env.velocity``)."""
+    if trained is not None and grasp_cfg.env.velocity != trained.env.velocity:
+        grasp_cfg = copy.deepcopy(grasp_cfg)
+        grasp_cfg.env.velocity = trained.env.velocity
     env = policy_env(grasp_cfg)
     records, episodes = [], 0
     limit = max_episodes or 4 * n
@@ -28,13 +35,16 @@ def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_ep
 
 
 def load_grasp_policy(spec: str):
-    """(actor, its path) from a checkpoint, ``latest:<task>/<stage>`` or a packaged skill folder."""
+    """(actor, its path, its training config) from a checkpoint, ``latest:<task>/<stage>`` or a
+    packaged skill folder."""
     if not spec.startswith("latest:") and repo_path(spec).is_dir():  # e.g. skills/grasp_and_lift
         from vdemo.skills.policy import load_skill_policy
 
-        return load_skill_policy(repo_path(spec))[0], repo_path(spec)
+        actor, trained = load_skill_policy(repo_path(spec))
+        return actor, repo_path(spec), trained
     source = ckpt.resolve(spec)
-    return load_policy(source)[0], source
+    actor, trained = load_policy(source)
+    return actor, source, trained
 
 
 def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
@@ -44,9 +54,9 @@ def grasp_states_for_place(cfg, run_dir: Path, n: int = 500):
         return load_grasp_states(out)
     if cfg.task.grasp_policy is None:
         return load_grasp_states(repo_path(cfg.task.grasp_states))
-    policy, source = load_grasp_policy(str(cfg.task.grasp_policy))
+    policy, source, trained = load_grasp_policy(str(cfg.task.grasp_policy))
     grasp_cfg = load_config(["task=grasp", "stage=random_height", f"seed={cfg.seed}"])
-    records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000)
+    records, episodes = collect_policy_grasp_states(policy, grasp_cfg, n, seed=int(cfg.seed) * 10_000, trained=trained)
     if not records:
         raise ConfigError(f"the grasp policy {source} succeeded in none of {episodes} episodes")
     save_grasp_states(out, records, source=f"policy {source}: {len(records)} successes in {episodes} episodes")

@@ -226,9 +226,9 @@ def _grasp_states(cfg, step: Step, out: Path, done: dict, stop_after):
     g = step.spec.grasp_states
     n = min(g.n, cfg.recipe.max_grasp_states or g.n)
     source = fill(g.policy, cfg, out)
-    policy, _ = load_grasp_policy(source)
+    policy, _, trained = load_grasp_policy(source)
     world = load_config(["task=grasp", "stage=random_height", f"seed={g.seed}"])
-    records, episodes = collect_policy_grasp_states(policy, world, n, seed=g.seed * 10_000)
+    records, episodes = collect_policy_grasp_states(policy, world, n, seed=g.seed * 10_000, trained=trained)
     if not records:
         raise ConfigError(f"step {step.name}: the grasp policy {source} succeeded in none of {episodes} episodes")
     path = save_grasp_states(out / step.name, records, source=f"policy {source}: {len(records)} successes in {episodes} episodes")
