@@ -20,7 +20,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from vdemo import storage
-from vdemo.config import ConfigError
+from vdemo.config import ConfigError, VdemoConfig
 from vdemo.training import checkpoint as ckpt
 
 CHECKPOINT, FINAL, METRICS = "checkpoint.pt", "final.pt", "metrics.csv"
@@ -99,8 +99,13 @@ def flat(tree, prefix: str = "") -> dict:
 
 
 def config_differences(saved: dict, cfg) -> list[tuple[str, object, object]]:
-    """(dotted key, stored value, value in ``cfg``) wherever a run's stored config and ``cfg`` differ."""
-    old, new = flat(saved), flat(OmegaConf.to_container(cfg, resolve=True))
+    """(dotted key, stored value, value in ``cfg``) wherever a run's stored config and ``cfg`` differ.
+    A key the schema gained after the run was stored counts as its default (the run ran with it)."""
+    try:  # the schema fills what it gained since; a key it lost shows as a difference below
+        old = flat(OmegaConf.to_container(OmegaConf.merge(OmegaConf.structured(VdemoConfig), saved), resolve=True))
+    except (ValueError, KeyError, AttributeError):  # omegaconf's errors derive from these
+        old = flat(saved)
+    new = flat(OmegaConf.to_container(cfg, resolve=True))
     return [(k, old.get(k), new.get(k)) for k in sorted(set(old) | set(new))
             if old.get(k) != new.get(k) and not k.startswith(RESUME_MAY_CHANGE)]
 
