@@ -70,6 +70,8 @@ def test_make_env_validates_too(make_cfg):
     ("demos.style.speed=-0.004", "demos.style.speed"),
     ("demos.style.pause_len=[5,2]", "demos.style.pause_len"),
     ("demos.max_attempts=0", "demos.max_attempts"),
+    ("task.side_centre_offset=1.5", "task.side_centre_offset"),
+    ("task.side_centre_floor=-0.01", "task.side_centre_floor"),
 ])
 def test_training_and_demo_values_that_cannot_work_name_their_key(override, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):

@@ -3,6 +3,7 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
+from vdemo import geometry as geo
 from vdemo.config import ConfigError
 from vdemo.envs.make import build_physics, make_batched_env, make_dm_env, make_env
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
@@ -106,6 +107,37 @@ def test_wrong_grasp_type_is_not_a_grasp(make_cfg):
         ts = dm.step(act(True, dz=0.004))
         total += ts.reward
     assert dm.task.g_signal and not dm.task.grasped and total == 0.0 and not ts.last()
+
+
+def _side_grasp_at(dm, above_centre: float):
+    """A tall cylinder held from the side, the grasp point ``above_centre`` m over its centre."""
+    ph = dm.physics
+    ph.set_object(0.02, 0.12, 0.1)
+    pos, quat = ph.object_pose()
+    ph.set_object_pose([pos[0], pos[1], 0.06], quat)
+    hand = geo.axis_angle_quat([1, 0, 0], np.pi / 2)  # fingers along +y, closing along x
+    ee = np.array([pos[0], pos[1], 0.06 + above_centre])
+    ph.set_gripper_pose(ee, hand, 0.025)
+    dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array(hand)
+    ph.forward()
+
+
+@pytest.mark.parametrize("above_centre, counts", [(0.0, True), (0.045, False)])
+def test_side_grasps_far_from_the_centre_height_do_not_count(make_cfg, above_centre, counts):
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.side_centre_offset=0.5"), seed=0)
+    dm.reset()
+    _side_grasp_at(dm, above_centre)
+    for _ in range(15):
+        dm.step(act(True))
+    assert dm.task.g_signal and dm.task.type_matches(dm.physics)
+    assert dm.task.grasped == counts
+    # without the setting (the paper's task) both are grasps
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]"), seed=0)
+    dm.reset()
+    _side_grasp_at(dm, above_centre)
+    for _ in range(15):
+        dm.step(act(True))
+    assert dm.task.grasped
 
 
 def test_dropped_object_is_a_failure(make_cfg):

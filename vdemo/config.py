@@ -152,6 +152,11 @@ class TaskConfig:
     lift_height: float = 0.026  # m above the start while grasped (paper)
     top_max_tilt_deg: float = 30.0  # top: approach axis within this of straight down
     side_max_tilt_deg: float = 30.0  # side: approach axis within this of horizontal
+    # ours: a side grasp counts only with the grasp point within max(this x the object's half
+    # height, side_centre_floor) of its centre height (place tips objects held at their top
+    # third); null: anywhere, as the paper and the packaged skills
+    side_centre_offset: float | None = None
+    side_centre_floor: float = 0.016  # m: the operator's lowest side grasp (3 cm) over a 3 cm object
     # place
     reward_place: float = 0.1  # R_place, each step in the zone and upright
     n_place: int = 10  # consecutive placed steps for success
@@ -522,6 +527,9 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "task.zone_distance", 0.0, 0.5)
     _range(cfg, "task.top_max_tilt_deg", 0.0, 90.0)
     _range(cfg, "task.side_max_tilt_deg", 0.0, 90.0)
+    if cfg.task.side_centre_offset is not None:
+        _range(cfg, "task.side_centre_offset", 0.0, 1.0)
+    _range(cfg, "task.side_centre_floor", 0.0, 0.1)
     _range(cfg, "task.upright_max_deg", 0.0, 90.0)
     if cfg.task.name == "push":
         for key, lo, hi in (("task.push_diameter", 0.005, 0.3), ("task.push_distance", 0.0, 0.5)):

@@ -4,7 +4,8 @@ Rewards: R_grasp once when a grasp of the requested type starts; R_lift when the
 ``lift_height`` above its start while still grasped (success, terminal). Failures end the
 episode with no reward: release after a grasp, gripper-table collision, leaving the region.
 A grasp of the wrong type (approach axis not within the tilt limit of the type) is not a
-grasp: it earns nothing and cannot succeed.
+grasp: it earns nothing and cannot succeed; nor, with ``task.side_centre_offset`` set, is a
+side grasp that holds the object far from its centre height.
 """
 
 from __future__ import annotations
@@ -70,11 +71,20 @@ class GraspTask(GripperTask):
             return tilt <= self.cfg.task.top_max_tilt_deg
         return abs(tilt - 90.0) <= self.cfg.task.side_max_tilt_deg
 
+    def hold_matches(self, physics) -> bool:
+        """Side grasps with ``task.side_centre_offset``: the grasp point near the object's centre height."""
+        t = self.cfg.task
+        if self.grasp_type != "side" or t.side_centre_offset is None:
+            return True
+        half = physics.object_size()[1] / 2
+        offset = abs(physics.ee_pos()[2] - physics.object_pose()[0][2])
+        return offset <= max(t.side_centre_offset * half, t.side_centre_floor)
+
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal
         contacts = physics.contact_summary()
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
-        valid = self.g_signal and self.type_matches(physics)
+        valid = self.g_signal and self.type_matches(physics) and self.hold_matches(physics)
         self._reward = 0.0
         if valid and not self.grasped:
             self.grasped = True
