@@ -140,6 +140,37 @@ def test_side_grasps_far_from_the_centre_height_do_not_count(make_cfg, above_cen
     assert dm.task.grasped
 
 
+def _closed_at_45_deg_and_turned_to_side(dm):
+    """Pads closed on a tall cylinder with the fingers 45 deg below horizontal (out of the side
+    band), then the hand turned about the pads' axis until horizontal, still holding."""
+    ph = dm.physics
+    ph.set_object(0.02, 0.12, 0.1)
+    pos, quat = ph.object_pose()
+    ph.set_object_pose([pos[0], pos[1], 0.06], quat)
+    ee = np.array([pos[0], pos[1], 0.06])
+    hand = geo.axis_angle_quat([1, 0, 0], np.pi / 4)
+    ph.set_gripper_pose(ee, hand, 0.025)
+    dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array(hand)
+    ph.forward()
+    for _ in range(10):
+        dm.step(act(True))
+    assert dm.task.g_signal and not dm.task.type_matches(ph)
+    for angle in np.linspace(np.pi / 4, np.pi / 2, 20):
+        dm.task.target_quat = np.array(geo.axis_angle_quat([1, 0, 0], angle))
+        dm.step(act(True))
+    for _ in range(5):
+        dm.step(act(True))
+    assert dm.task.g_signal and dm.task.type_matches(ph)
+
+
+@pytest.mark.parametrize("at_closing", [False, True])
+def test_a_grasp_closed_out_of_its_band_counts_only_without_type_at_closing(make_cfg, at_closing):
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", f"task.type_at_closing={at_closing}"), seed=0)
+    dm.reset()
+    _closed_at_45_deg_and_turned_to_side(dm)
+    assert dm.task.grasped == (not at_closing)
+
+
 def test_dropped_object_is_a_failure(make_cfg):
     dm = make_dm_env(make_cfg("task.grasp_types=[top]", "task.lift_height=0.2"), seed=0)
     dm.reset()

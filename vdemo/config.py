@@ -157,6 +157,9 @@ class TaskConfig:
     # third); null: anywhere, as the paper and the packaged skills
     side_centre_offset: float | None = None
     side_centre_floor: float = 0.016  # m: the operator's lowest side grasp (3 cm) over a 3 cm object
+    # ours: a grasp counts only if its type (and centre) held when the pads closed on the object;
+    # false (the paper): also a grasp closed out of its band and turned into it while held
+    type_at_closing: bool = False
     # place
     reward_place: float = 0.1  # R_place, each step in the zone and upright
     n_place: int = 10  # consecutive placed steps for success

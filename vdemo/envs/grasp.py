@@ -5,7 +5,10 @@ Rewards: R_grasp once when a grasp of the requested type starts; R_lift when the
 episode with no reward: release after a grasp, gripper-table collision, leaving the region.
 A grasp of the wrong type (approach axis not within the tilt limit of the type) is not a
 grasp: it earns nothing and cannot succeed; nor, with ``task.side_centre_offset`` set, is a
-side grasp that holds the object far from its centre height.
+side grasp that holds the object far from its centre height, and, with
+``task.type_at_closing``, a grasp whose pads closed out of the type's band and that was
+turned into it while held (in deployment the hand's pads do not pivot about the object as
+the training pads do, and the object turned with the hand and dropped).
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ class GraspTask(GripperTask):
         self.start_height = 0.0
         self.g_signal = False
         self.grasped = False  # a grasp of the requested type has happened
+        self._closed_ok = True  # the grasp now held matched its type when the pads closed
         self._lost = 0
         self._reward = 0.0
 
@@ -50,6 +54,7 @@ class GraspTask(GripperTask):
         physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
         self.start_height = height / 2
         self.g_signal = self.grasped = False
+        self._closed_ok = True
         self._lost = 0
         self._reward = 0.0
 
@@ -83,8 +88,12 @@ class GraspTask(GripperTask):
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal
         contacts = physics.contact_summary()
+        was_held = self.g_signal
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
-        valid = self.g_signal and self.type_matches(physics) and self.hold_matches(physics)
+        matches = self.type_matches(physics) and self.hold_matches(physics)
+        if self.g_signal and not was_held:
+            self._closed_ok = matches or not t.type_at_closing
+        valid = self.g_signal and matches and self._closed_ok
         self._reward = 0.0
         if valid and not self.grasped:
             self.grasped = True
