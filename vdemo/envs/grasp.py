@@ -90,10 +90,10 @@ class GraspTask(GripperTask):
         contacts = physics.contact_summary()
         was_held = self.g_signal
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
-        matches = self.type_matches(physics) and self.hold_matches(physics)
+        valid = self.g_signal and self.type_matches(physics) and self.hold_matches(physics)
         if self.g_signal and not was_held:
-            self._closed_ok = matches or not t.type_at_closing
-        valid = self.g_signal and matches and self._closed_ok
+            self._closed_ok = valid or not t.type_at_closing
+        valid = valid and self._closed_ok
         self._reward = 0.0
         if valid and not self.grasped:
             self.grasped = True
