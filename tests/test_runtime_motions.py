@@ -1,3 +1,4 @@
+import mink
 import mujoco
 import numpy as np
 import pytest
@@ -201,3 +202,77 @@ def test_a_side_pickup_starts_toward_the_base_with_its_closing_axis_across_the_l
     R = geo.quat_to_mat(geo.quat_mul(q, geo.quat_conj(rt._hand_quat()))) @ geo.quat_to_mat(rt.robot.train_frame_quat())
     assert abs(R[:2, 0] @ radial) < 1e-6  # the closing axis across the line to the base
     assert np.degrees(np.arccos(np.clip(R[:, 0] @ geo.quat_to_mat(rt.robot.train_frame_quat())[:, 0], -1, 1))) <= 90.0
+
+
+def test_goal_joints_reach_a_pose_on_the_robot_alone_and_say_when_out_of_reach():
+    rt = _runtime()
+    robot = rt.robot
+    pos, quat = robot.site_pose()[0] + np.array([-0.1, 0.15, -0.1]), rt._hand_quat()
+    before = rt.data.qpos[robot.ids.arm_qpos].copy()
+    joints, err = robot.goal_joints(pos, quat)
+    assert err < 1e-3
+    assert np.array_equal(rt.data.qpos[robot.ids.arm_qpos], before)  # nothing in the scene moved
+    q = robot._q_home.copy()
+    q[robot._ik_arm] = joints
+    cfg = mink.Configuration(robot.ik_model, q)
+    assert np.linalg.norm(cfg.get_transform_frame_to_world("vdemo_ee", "site").translation() - pos) < 1e-3
+    assert robot.goal_joints(pos + np.array([1.5, 0.0, 0.0]), quat)[1] > 0.3
+
+
+def _stall_first_line(rt, monkeypatch):
+    """The straight line fails (as where a joint stalls at its limit); the guided one runs."""
+    calls = []
+    line = rt.move_to_pose
+
+    def move_to_pose(pos, quat, max_decisions=200, speed=None, goal_joints=None):
+        calls.append(goal_joints)
+        return False if goal_joints is None else line(pos, quat, max_decisions, speed, goal_joints)
+
+    monkeypatch.setattr(rt, "move_to_pose", move_to_pose)
+    return calls
+
+
+def test_a_move_stalled_on_its_line_goes_again_led_to_the_joints_of_its_goal(monkeypatch):
+    rt = _runtime()
+    calls = _stall_first_line(rt, monkeypatch)
+    ok, reason = rt.move_to("far")
+    assert ok, reason
+    assert calls[0] is None and calls[-1] is not None and len(calls[-1]) == len(rt.robot.ids.arm_qpos)
+    pos, quat = rt.location_pose("far")
+    assert np.linalg.norm(rt.robot.site_pose()[0] - pos) < rt.cfg.motion.reach_tolerance
+
+    rt = _runtime()
+    rt.cfg.motion.guided_retry = False
+    calls = _stall_first_line(rt, monkeypatch)
+    assert rt.move_to("far") == (False, "target not reached (IK)")
+    assert all(c is None for c in calls)
+
+
+def test_a_stalled_carry_that_lost_the_object_says_it_dropped(monkeypatch):
+    rt = _runtime()
+    rt.held = "target"
+    adr = rt.model.jnt_qposadr[rt.model.body_jntadr[mujoco.mj_name2id(rt.model, mujoco.mjtObj.mjOBJ_BODY, "target")]]
+
+    def thrown(pos, quat, max_decisions=200, speed=None, goal_joints=None):
+        rt.data.qpos[adr] += 0.1  # the object leaves the hand while the arm stalls
+        mujoco.mj_forward(rt.model, rt.data)
+        return False
+
+    monkeypatch.setattr(rt, "move_to_pose", thrown)
+    assert rt.move_to("far") == (False, "dropped during the carry")
+    assert rt.held is None
+
+
+@pytest.mark.slow
+def test_the_gen3_reaches_the_far_corner_from_home_by_the_guided_retry(monkeypatch):
+    """Traced (clear-and-place, 5 obstacles, seed 3005): from home the Gen3's straight line to
+    the far corner stalls 11 mm short with a wrist joint near its limit."""
+    from vdemo.deploy.episode import run_episode
+
+    retries = []
+    guided = Runtime._guided_retry
+    monkeypatch.setattr(Runtime, "_guided_retry", lambda self, *a: retries.append(a) or guided(self, *a))
+    cfg = compose_deploy_config(["task=clear_and_place", "robot=gen3_2f85", "obstacles=5", "seed=3005"])
+    result = run_episode(cfg)
+    assert retries, "the straight line no longer stalls: this test no longer tests the retry"
+    assert result["outcomes"][0].step == "move(home, c6_0)" and result["outcomes"][0].success

@@ -42,6 +42,7 @@ class MotionConfig:
     approach_height: float = MISSING
     carry_height: float = MISSING
     carry_lift: float = MISSING
+    guided_retry: bool = MISSING
 
 
 @dataclass

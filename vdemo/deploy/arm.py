@@ -301,14 +301,15 @@ class Robot:
         self.data.ctrl[self.ids.gripper_actuator] = self.cfg.gripper_closed if close else self.cfg.gripper_open
 
     def solve_ik(self, pos: np.ndarray, body_quat: np.ndarray, dt: float, iterations: int = 3,
-                 extra_limits=()) -> float:
+                 extra_limits=(), posture: np.ndarray | None = None) -> float:
         """Move the joint targets toward the EE-site pose (pos, ee_body orientation); returns
         the remaining position error. The site is rigidly offset in the body, so the body
-        orientation is also the site's."""
+        orientation is also the site's. ``posture``: arm joints the posture task pulls toward
+        (default: the home keyframe's)."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if self.q_target is None else self.q_target
         # the iterations share the decision: the velocity limit holds over it
-        err = self._iterate(q, pos, body_quat, dt / iterations, iterations, [*self.limits, *extra_limits])
+        err = self._iterate(q, pos, body_quat, dt / iterations, iterations, [*self.limits, *extra_limits], posture)
         self._q_from = q[self._ik_arm].copy()
         self.q_target = self.configuration.q[self._ik_arm].copy()
         self.data.ctrl[self.ids.arm_actuators] = self.q_target
@@ -321,14 +322,30 @@ class Robot:
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
         return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
 
-    def _iterate(self, q: np.ndarray, pos, body_quat, h: float, iterations: int, limits) -> float:
+    def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> tuple[np.ndarray, float]:
+        """(arm joints, position error) of the IK solved on the robot alone toward the pose,
+        from the current joints and from home, whichever ends nearer: where a move along a
+        straight line stalls (a joint at its limit), the joints it should end at."""
+        best = None
+        for start in (self.data.qpos[self.ids.arm_qpos], self._q_home[self._ik_arm]):
+            q = self._q_home.copy()
+            q[self._ik_arm] = start
+            err = self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+            if best is None or err < best[1]:
+                best = (self.configuration.q[self._ik_arm].copy(), err)
+        return best
+
+    def _iterate(self, q: np.ndarray, pos, body_quat, h: float, iterations: int, limits, posture=None) -> float:
         """Differential IK from ``q`` toward the pose, ``iterations`` steps of ``h`` seconds
         (until within 0.1 mm); leaves the result in ``self.configuration``, returns the
         remaining position error."""
         self.configuration.update(q)
         self.ee_task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(body_quat, float)),
                                                                        np.asarray(pos, float)))
-        self.posture_task.set_target(self._q_home)
+        target = self._q_home.copy()
+        if posture is not None:
+            target[self._ik_arm] = posture
+        self.posture_task.set_target(target)
         err = np.inf
         for _ in range(iterations):
             vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], h, "daqp",

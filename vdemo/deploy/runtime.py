@@ -116,9 +116,14 @@ class Runtime:
         """The end-effector body's current orientation (moves that keep it)."""
         return self.robot.data.xquat[self.robot.ids.ee_body].copy()
 
-    def move_to_pose(self, pos, body_quat, max_decisions: int = 200, speed: float | None = None) -> bool:
+    def move_to_pose(self, pos, body_quat, max_decisions: int = 200, speed: float | None = None,
+                     goal_joints: np.ndarray | None = None) -> bool:
+        """A straight line to the pose (min-jerk, slerped orientation); ``goal_joints``: the IK's
+        posture is led along the joints from where the arm is to these, instead of held
+        toward home."""
         start, _ = self.robot.site_pose()
         q0 = self._hand_quat()
+        j0 = self.data.qpos[self.robot.ids.arm_qpos].copy()
         dist = float(np.linalg.norm(np.asarray(pos) - start))
         turn = _rotation_deg(q0, body_quat)
         n = max(1, int(np.ceil(dist / (speed or self.cfg.motion.move_speed))), int(np.ceil(turn / self.cfg.motion.turn_speed_deg)))
@@ -126,7 +131,8 @@ class Runtime:
             a = _min_jerk(min(i / n, 1.0))
             p = start + a * (np.asarray(pos) - start)
             q = _slerp(q0, np.asarray(body_quat), a)
-            self.robot.solve_ik(p, q, self.control_timestep)
+            posture = None if goal_joints is None else j0 + a * (goal_joints - j0)
+            self.robot.solve_ik(p, q, self.control_timestep, posture=posture)
             self._decide()
             if (a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.motion.reach_tolerance
                     and _same_rotation(self._hand_quat(), body_quat, self.cfg.motion.turn_tolerance_deg)):
@@ -255,6 +261,8 @@ class Runtime:
         # a held object is carried slower: a glass held by its stem sits on its grasp like an
         # inverted pendulum, and the carry's accelerations tip it out of the fingers
         speed = self.cfg.motion.move_speed if self.held is None else self.cfg.motion.carry_speed
+        held = self.held
+        grip = None if held is None else self.object_xyz(held) - self.robot.ee_point()
         if self.held is not None:  # lift before carrying (docs/paper.md: 0.2 m)
             pos, _ = self.robot.site_pose()
             keep = self._hand_quat()
@@ -268,8 +276,24 @@ class Runtime:
             # the Gen3's fingers (from its home, hand level) into a wine glass below
             self.move_to_pose(np.array([pos[0], pos[1], here[2]]), quat, speed=speed)
         ok = self.move_to_pose(pos, quat, speed=speed)
+        if not ok and held is not None and np.linalg.norm(
+                self.object_xyz(held) - self.robot.ee_point() - grip) > self.cfg.place.drop_distance:
+            self.held = None  # a stalled carry that threw the object: say so, as place does
+            return False, "dropped during the carry"
+        if not ok and self.cfg.motion.guided_retry:
+            ok = self._guided_retry(pos, quat, speed)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
+
+    def _guided_retry(self, pos, quat, speed) -> bool:
+        """A move whose straight line stalled (a joint at its limit: the Gen3 from home to the
+        far corner) goes again, its IK posture led to the joints the IK finds for the pose on
+        the robot alone, from where the arm stalled or from home (``motion.guided_retry``).
+        Only a move that had failed runs it, so every move that reached is unchanged."""
+        goal, err = self.robot.goal_joints(np.asarray(pos, float), np.asarray(quat, float))
+        if err >= self.cfg.motion.reach_tolerance:
+            return False
+        return self.move_to_pose(pos, quat, speed=speed, goal_joints=goal)
 
     def _reachable_carry_quat(self, pos: np.ndarray) -> np.ndarray:
         """A carry keeps the hand's orientation; where the arm cannot reach ``pos`` so (a
