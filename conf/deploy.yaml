@@ -38,7 +38,7 @@ runtime:
     approach_height: 0.2      # pre-grasp hover above the table (training spawn: 0.15-0.38)
     carry_height: 0.25
     carry_lift: 0.2           # docs/paper.md: lift to 0.2 m before carrying
-    guided_retry: true        # a move stalled on its straight line goes again, its IK posture led to the goal's joints
+    guided_moves: true        # where the IK would stall on a move's straight line, its posture is led to the goal's joints
   pick:                       # learned skills of the grasp layout (pickUp)
     steps: 400
     approach_clearance: 0.08  # pickUp starts at least this far above the object's top

@@ -209,43 +209,61 @@ def test_goal_joints_reach_a_pose_on_the_robot_alone_and_say_when_out_of_reach()
     robot = rt.robot
     pos, quat = robot.site_pose()[0] + np.array([-0.1, 0.15, -0.1]), rt._hand_quat()
     before = rt.data.qpos[robot.ids.arm_qpos].copy()
-    joints, err = robot.goal_joints(pos, quat)
+    (joints, err), _ = robot.goal_joints(pos, quat)
     assert err < 1e-3
     assert np.array_equal(rt.data.qpos[robot.ids.arm_qpos], before)  # nothing in the scene moved
     q = robot._q_home.copy()
     q[robot._ik_arm] = joints
     cfg = mink.Configuration(robot.ik_model, q)
     assert np.linalg.norm(cfg.get_transform_frame_to_world("vdemo_ee", "site").translation() - pos) < 1e-3
-    assert robot.goal_joints(pos + np.array([1.5, 0.0, 0.0]), quat)[1] > 0.3
+    assert robot.goal_joints(pos + np.array([1.5, 0.0, 0.0]), quat)[0][1] > 0.3
 
 
-def _stall_first_line(rt, monkeypatch):
-    """The straight line fails (as where a joint stalls at its limit); the guided one runs."""
-    calls = []
-    line = rt.move_to_pose
-
-    def move_to_pose(pos, quat, max_decisions=200, speed=None, goal_joints=None):
-        calls.append(goal_joints)
-        return False if goal_joints is None else line(pos, quat, max_decisions, speed, goal_joints)
-
-    monkeypatch.setattr(rt, "move_to_pose", move_to_pose)
-    return calls
-
-
-def test_a_move_stalled_on_its_line_goes_again_led_to_the_joints_of_its_goal(monkeypatch):
+def test_the_predicted_line_is_what_the_ik_then_does():
     rt = _runtime()
-    calls = _stall_first_line(rt, monkeypatch)
+    robot, dt = rt.robot, rt.control_timestep
+    start, quat = robot.site_pose()[0], rt._hand_quat()
+    targets = [(start + np.array([0.0, -0.004 * i, -0.002 * i]), quat) for i in range(1, 40)]
+    before = robot.ik_joints()
+    predicted = robot.predict_line(targets, dt)
+    assert np.array_equal(robot.ik_joints(), before)  # predicting moved nothing
+    for p, q in targets:
+        err = robot.solve_ik(p, q, dt)
+    assert err == pytest.approx(predicted, abs=1e-12)
+
+
+def test_a_move_the_ik_reaches_by_itself_is_not_guided(monkeypatch):
+    rt = _runtime()
+    guides = []
+    guide = rt._guide
+    monkeypatch.setattr(rt, "_guide", lambda *a: guides.append(guide(*a)) or guides[-1])
     ok, reason = rt.move_to("far")
     assert ok, reason
-    assert calls[0] is None and calls[-1] is not None and len(calls[-1]) == len(rt.robot.ids.arm_qpos)
-    pos, quat = rt.location_pose("far")
-    assert np.linalg.norm(rt.robot.site_pose()[0] - pos) < rt.cfg.motion.reach_tolerance
+    assert guides and all(postures is None for postures, _ in guides)
+
+
+def test_a_move_the_ik_would_stall_on_is_led_to_the_joints_of_its_goal(monkeypatch):
+    rt = _runtime()
+    robot = rt.robot
+    predict = robot.predict_line
+    # the line alone stalls (as a joint at its limit would make it); a guided one reaches
+    monkeypatch.setattr(robot, "predict_line", lambda t, dt, postures=None, cost=None: (
+        1.0 if postures is None else predict(t, dt, postures, cost)))
+    solves = []
+    solve = robot.solve_ik
+    monkeypatch.setattr(robot, "solve_ik", lambda *a, **k: solves.append(k.get("posture")) or solve(*a, **k))
+    ok, reason = rt.move_to("far")
+    assert ok, reason
+    assert solves and all(p is not None and len(p) == len(robot.ids.arm_qpos) for p in solves)
 
     rt = _runtime()
-    rt.cfg.motion.guided_retry = False
-    calls = _stall_first_line(rt, monkeypatch)
-    assert rt.move_to("far") == (False, "target not reached (IK)")
-    assert all(c is None for c in calls)
+    rt.cfg.motion.guided_moves = False
+    monkeypatch.setattr(rt.robot, "predict_line", lambda *a, **k: 1.0)
+    solves.clear()
+    solve = rt.robot.solve_ik
+    monkeypatch.setattr(rt.robot, "solve_ik", lambda *a, **k: solves.append(k.get("posture")) or solve(*a, **k))
+    assert rt.move_to("far")[0]
+    assert solves and all(p is None for p in solves)
 
 
 def test_a_stalled_carry_that_lost_the_object_says_it_dropped(monkeypatch):
@@ -253,7 +271,7 @@ def test_a_stalled_carry_that_lost_the_object_says_it_dropped(monkeypatch):
     rt.held = "target"
     adr = rt.model.jnt_qposadr[rt.model.body_jntadr[mujoco.mj_name2id(rt.model, mujoco.mjtObj.mjOBJ_BODY, "target")]]
 
-    def thrown(pos, quat, max_decisions=200, speed=None, goal_joints=None):
+    def thrown(pos, quat, max_decisions=200, speed=None):
         rt.data.qpos[adr] += 0.1  # the object leaves the hand while the arm stalls
         mujoco.mj_forward(rt.model, rt.data)
         return False
@@ -264,15 +282,21 @@ def test_a_stalled_carry_that_lost_the_object_says_it_dropped(monkeypatch):
 
 
 @pytest.mark.slow
-def test_the_gen3_reaches_the_far_corner_from_home_by_the_guided_retry(monkeypatch):
+def test_the_gen3_reaches_the_far_corner_from_home_led_to_its_goal_joints(monkeypatch):
     """Traced (clear-and-place, 5 obstacles, seed 3005): from home the Gen3's straight line to
-    the far corner stalls 11 mm short with a wrist joint near its limit."""
+    the far corner stalled 11 mm short with a wrist joint near its limit."""
     from vdemo.deploy.episode import run_episode
 
-    retries = []
-    guided = Runtime._guided_retry
-    monkeypatch.setattr(Runtime, "_guided_retry", lambda self, *a: retries.append(a) or guided(self, *a))
+    guided = []
+    guide = Runtime._guide
+
+    def record(self, *a):
+        postures, cost = guide(self, *a)
+        guided.append(postures is not None)
+        return postures, cost
+
+    monkeypatch.setattr(Runtime, "_guide", record)
     cfg = compose_deploy_config(["task=clear_and_place", "robot=gen3_2f85", "obstacles=5", "seed=3005"])
     result = run_episode(cfg)
-    assert retries, "the straight line no longer stalls: this test no longer tests the retry"
+    assert any(guided), "no line stalls any more: this test no longer tests the guidance"
     assert result["outcomes"][0].step == "move(home, c6_0)" and result["outcomes"][0].success

@@ -42,7 +42,7 @@ class MotionConfig:
     approach_height: float = MISSING
     carry_height: float = MISSING
     carry_lift: float = MISSING
-    guided_retry: bool = MISSING
+    guided_moves: bool = MISSING
 
 
 @dataclass

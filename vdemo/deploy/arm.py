@@ -19,6 +19,7 @@ import numpy as np
 from vdemo import geometry as geo
 
 EE_SITE = "vdemo_ee"
+POSTURE_COST = 1e-2  # the IK's pull toward its posture, against the end-effector task's 1.0
 
 
 class RobotConfigError(ValueError):
@@ -195,7 +196,7 @@ class Robot:
                                  for j in rcfg.arm_joints])
         self.configuration = mink.Configuration(self.ik_model)
         self.ee_task = mink.FrameTask(EE_SITE, "site", position_cost=1.0, orientation_cost=0.5, lm_damping=1e-3)
-        self.posture_task = mink.PostureTask(self.ik_model, cost=1e-2)
+        self.posture_task = mink.PostureTask(self.ik_model, cost=POSTURE_COST)
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
         self.q_target = None  # arm joint targets
@@ -300,19 +301,43 @@ class Robot:
     def command_gripper(self, close: bool) -> None:
         self.data.ctrl[self.ids.gripper_actuator] = self.cfg.gripper_closed if close else self.cfg.gripper_open
 
+    def _ik_start(self) -> np.ndarray:
+        """The IK's joints for its next solve: the last targets (the servos' setpoints)."""
+        q = self._q_home.copy()
+        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if self.q_target is None else self.q_target
+        return q
+
+    def ik_joints(self) -> np.ndarray:
+        """The arm joints the IK's next solve starts from."""
+        return self._ik_start()[self._ik_arm].copy()
+
     def solve_ik(self, pos: np.ndarray, body_quat: np.ndarray, dt: float, iterations: int = 3,
-                 extra_limits=(), posture: np.ndarray | None = None) -> float:
+                 extra_limits=(), posture: np.ndarray | None = None, posture_cost: float = POSTURE_COST) -> float:
         """Move the joint targets toward the EE-site pose (pos, ee_body orientation); returns
         the remaining position error. The site is rigidly offset in the body, so the body
         orientation is also the site's. ``posture``: arm joints the posture task pulls toward
-        (default: the home keyframe's)."""
-        q = self._q_home.copy()
-        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if self.q_target is None else self.q_target
+        (default: the home keyframe's), at ``posture_cost``."""
+        q = self._ik_start()
         # the iterations share the decision: the velocity limit holds over it
-        err = self._iterate(q, pos, body_quat, dt / iterations, iterations, [*self.limits, *extra_limits], posture)
+        err = self._iterate(q, pos, body_quat, dt / iterations, iterations, [*self.limits, *extra_limits],
+                            posture, posture_cost)
         self._q_from = q[self._ik_arm].copy()
         self.q_target = self.configuration.q[self._ik_arm].copy()
         self.data.ctrl[self.ids.arm_actuators] = self.q_target
+        return err
+
+    def predict_line(self, targets, dt: float, postures=None, posture_cost: float = POSTURE_COST,
+                     iterations: int = 3) -> float:
+        """The position error that ``solve_ik`` ends with after one solve per (pos, body_quat)
+        of ``targets`` (one per decision; ``postures``: one per decision or None), solved the
+        same way on the robot alone: the IK's joints depend only on its own last output, so
+        this is what the move would do. Nothing moves."""
+        q, err = self._ik_start(), np.inf
+        for i, (pos, quat) in enumerate(targets):
+            err = self._iterate(q, pos, quat, dt / iterations, iterations, self.limits,
+                                None if postures is None else postures[i], posture_cost)
+            q = self._q_home.copy()
+            q[self._ik_arm] = self.configuration.q[self._ik_arm]
         return err
 
     def reach_error(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> float:
@@ -322,20 +347,20 @@ class Robot:
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
         return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
 
-    def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> tuple[np.ndarray, float]:
-        """(arm joints, position error) of the IK solved on the robot alone toward the pose,
-        from the current joints and from home, whichever ends nearer: where a move along a
-        straight line stalls (a joint at its limit), the joints it should end at."""
-        best = None
+    def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> list[tuple[np.ndarray, float]]:
+        """[(arm joints, position error)] of the IK solved on the robot alone toward the pose,
+        from the current joints and from home, nearest first: where a move along a straight
+        line stalls (a joint at its limit), joints it could end at."""
+        found = []
         for start in (self.data.qpos[self.ids.arm_qpos], self._q_home[self._ik_arm]):
             q = self._q_home.copy()
             q[self._ik_arm] = start
             err = self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
-            if best is None or err < best[1]:
-                best = (self.configuration.q[self._ik_arm].copy(), err)
-        return best
+            found.append((self.configuration.q[self._ik_arm].copy(), err))
+        return sorted(found, key=lambda f: f[1])
 
-    def _iterate(self, q: np.ndarray, pos, body_quat, h: float, iterations: int, limits, posture=None) -> float:
+    def _iterate(self, q: np.ndarray, pos, body_quat, h: float, iterations: int, limits, posture=None,
+                 posture_cost: float = POSTURE_COST) -> float:
         """Differential IK from ``q`` toward the pose, ``iterations`` steps of ``h`` seconds
         (until within 0.1 mm); leaves the result in ``self.configuration``, returns the
         remaining position error."""
@@ -346,6 +371,7 @@ class Robot:
         if posture is not None:
             target[self._ik_arm] = posture
         self.posture_task.set_target(target)
+        self.posture_task.set_cost(posture_cost)
         err = np.inf
         for _ in range(iterations):
             vel = mink.solve_ik(self.configuration, [self.ee_task, self.posture_task], h, "daqp",

@@ -17,6 +17,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
+from vdemo.deploy.arm import POSTURE_COST
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
 from vdemo.envs.observations import UP, base_centre, lifted, set_down, within_zone
@@ -116,28 +117,49 @@ class Runtime:
         """The end-effector body's current orientation (moves that keep it)."""
         return self.robot.data.xquat[self.robot.ids.ee_body].copy()
 
-    def move_to_pose(self, pos, body_quat, max_decisions: int = 200, speed: float | None = None,
-                     goal_joints: np.ndarray | None = None) -> bool:
-        """A straight line to the pose (min-jerk, slerped orientation); ``goal_joints``: the IK's
-        posture is led along the joints from where the arm is to these, instead of held
-        toward home."""
+    def move_to_pose(self, pos, body_quat, max_decisions: int = 200, speed: float | None = None) -> bool:
+        """A straight line to the pose: min-jerk, the orientation slerped. Where the IK would
+        stall on it (``Robot.predict_line``), the IK's posture is led to the joints of the goal
+        instead (``_guide``); every other move runs as the line alone."""
         start, _ = self.robot.site_pose()
         q0 = self._hand_quat()
-        j0 = self.data.qpos[self.robot.ids.arm_qpos].copy()
-        dist = float(np.linalg.norm(np.asarray(pos) - start))
+        pos, body_quat = np.asarray(pos, float), np.asarray(body_quat, float)
+        dist = float(np.linalg.norm(pos - start))
         turn = _rotation_deg(q0, body_quat)
         n = max(1, int(np.ceil(dist / (speed or self.cfg.motion.move_speed))), int(np.ceil(turn / self.cfg.motion.turn_speed_deg)))
-        for i in range(1, max(max_decisions, n) + 1):
-            a = _min_jerk(min(i / n, 1.0))
-            p = start + a * (np.asarray(pos) - start)
-            q = _slerp(q0, np.asarray(body_quat), a)
-            posture = None if goal_joints is None else j0 + a * (goal_joints - j0)
-            self.robot.solve_ik(p, q, self.control_timestep, posture=posture)
+        alphas = [_min_jerk(min(i / n, 1.0)) for i in range(1, max(max_decisions, n) + 1)]
+        targets = [(start + a * (pos - start), _slerp(q0, body_quat, a)) for a in alphas]
+        postures, cost = self._guide(targets, alphas, n) if self.cfg.motion.guided_moves else (None, POSTURE_COST)
+        for i, (p, q) in enumerate(targets):
+            self.robot.solve_ik(p, q, self.control_timestep, posture=None if postures is None else postures[i],
+                                posture_cost=cost)
             self._decide()
-            if (a >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.motion.reach_tolerance
+            if (alphas[i] >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.motion.reach_tolerance
                     and _same_rotation(self._hand_quat(), body_quat, self.cfg.motion.turn_tolerance_deg)):
                 return True
         return False
+
+    def _guide(self, targets, alphas, n: int):
+        """(postures, posture cost) for a move along ``targets``: (None, the default) where the
+        IK reaches the line's end by itself; else the posture led along the joints from where
+        the IK is to joints found for the pose on the robot alone (``Robot.goal_joints``), at
+        the lightest cost that reaches (``motion.guided_moves``). Traced on the Gen3: from home
+        to the far corner its line stalled 11 mm short, a wrist joint near its limit; carrying
+        a side-held bottle to the box its base joint reached its limit, the hand shook at the
+        stall and the bottle slid out."""
+        dt, tol = self.control_timestep, self.cfg.motion.reach_tolerance
+        pos, quat = targets[-1]
+        if self.robot.predict_line(targets[:n], dt) < tol / 2 or self.robot.predict_line(targets, dt) < tol:
+            return None, POSTURE_COST
+        j0 = self.robot.ik_joints()
+        for goal, err in self.robot.goal_joints(pos, quat):
+            if err >= tol:
+                break
+            postures = [j0 + a * (goal - j0) for a in alphas]
+            for cost in (POSTURE_COST, 10 * POSTURE_COST, 100 * POSTURE_COST):
+                if self.robot.predict_line(targets, dt, postures, cost) < tol:
+                    return postures, cost
+        return None, POSTURE_COST
 
     def _place_start(self, box_xy: np.ndarray) -> np.ndarray:
         """``place.approach=trained``: where the place skill's training episodes start, its
@@ -280,20 +302,8 @@ class Runtime:
                 self.object_xyz(held) - self.robot.ee_point() - grip) > self.cfg.place.drop_distance:
             self.held = None  # a stalled carry that threw the object: say so, as place does
             return False, "dropped during the carry"
-        if not ok and self.cfg.motion.guided_retry:
-            ok = self._guided_retry(pos, quat, speed)
         self.robot_at = loc2
         return ok, "" if ok else "target not reached (IK)"
-
-    def _guided_retry(self, pos, quat, speed) -> bool:
-        """A move whose straight line stalled (a joint at its limit: the Gen3 from home to the
-        far corner) goes again, its IK posture led to the joints the IK finds for the pose on
-        the robot alone, from where the arm stalled or from home (``motion.guided_retry``).
-        Only a move that had failed runs it, so every move that reached is unchanged."""
-        goal, err = self.robot.goal_joints(np.asarray(pos, float), np.asarray(quat, float))
-        if err >= self.cfg.motion.reach_tolerance:
-            return False
-        return self.move_to_pose(pos, quat, speed=speed, goal_joints=goal)
 
     def _reachable_carry_quat(self, pos: np.ndarray) -> np.ndarray:
         """A carry keeps the hand's orientation; where the arm cannot reach ``pos`` so (a
