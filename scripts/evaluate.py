@@ -6,6 +6,13 @@
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
     python scripts/evaluate.py skill=grasp_and_lift embodiment=random   (gripper bodies drawn per episode)
     python scripts/evaluate.py skill=grasp_and_lift start=overhead   (every grasp over the object; start=spawn: none)
+    python scripts/evaluate.py skill=grasp_and_lift hand=panda start=overhead strict=true types=[side] \
+        episodes=100 seeds=1 first_seed=7   (the deployment-like probe of docs/results.md)
+
+``hand=<name>`` holds the training gripper's body at a deployed hand's (conf/hand_body/); ``strict=true``
+counts a side grasp only if the pads closed in its band and near the object's centre height
+(task.type_at_closing, task.side_centre_offset 0.5 unless the skill has one); ``types=[side]``
+evaluates those grasp types alone.
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
@@ -18,13 +25,14 @@ import time
 from pathlib import Path
 
 from vdemo.cli import int_option, parse_options, run_cli
-from vdemo.config import ConfigError, repo_path
+from vdemo.config import GRASP_TYPES, ConfigError, repo_path
+from vdemo.envs.embodiment import fix_embodiment, load_hand_body
 from vdemo.skills.policy import load_skill_policy
 from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
-           "save", "embodiment", "start")
+           "save", "embodiment", "start", "hand", "strict", "types")
 EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
 STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
 
@@ -61,7 +69,25 @@ def main(argv: list[str]) -> None:
     start = opts.get("start", "trained")
     if start not in STARTS:
         raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
-    cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT))
+    if "hand" in opts and embodiment != "trained":
+        raise ConfigError(f"hand={opts.hand} and embodiment={embodiment} both set the gripper's body; give one")
+    body = load_hand_body(str(opts.hand)) if "hand" in opts else None
+    strict = opts.get("strict", False)
+    if not isinstance(strict, bool):
+        raise ConfigError(f"strict={strict!r} must be true or false")
+    types = opts.get("types", GRASP_TYPES)
+    types = [types] if isinstance(types, str) else list(types)
+    if not types or any(t not in GRASP_TYPES for t in types):
+        raise ConfigError(f"types={types}: give grasp types of {list(GRASP_TYPES)}")
+    if (strict or "types" in opts) and cfg.task.name != "grasp":
+        raise ConfigError(f"strict= and types= are for grasp skills, not {cfg.task.name}")
+    cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
+    if strict:
+        cfg.task.type_at_closing = True
+        if cfg.task.side_centre_offset is None:
+            cfg.task.side_centre_offset = 0.5
+    if body is not None:
+        fix_embodiment(cfg, body)
     if start != "trained":  # env.world.overhead_fraction
         if cfg.task.name != "grasp":
             raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")

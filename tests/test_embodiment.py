@@ -5,7 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from vdemo.config import ConfigError
+from vdemo.config import CONF_DIR, ConfigError
 from vdemo.envs.embodiment import apply_embodiment
 from vdemo.envs.make import make_dm_env
 from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF
@@ -115,3 +115,31 @@ def test_place_can_hold_the_grip_whatever_c_says(make_cfg):
         assert env.physics.is_closing() == closed
     with pytest.raises(ConfigError, match="task.hold_grip"):
         make_cfg("task=grasp", "task.hold_grip=true")
+
+
+@pytest.mark.parametrize("hand", ["panda", "robotiq_2f85"])
+def test_a_hand_body_file_fixes_every_episode_to_that_body(make_cfg, hand):
+    from dataclasses import asdict
+
+    from vdemo.envs.embodiment import fix_embodiment, load_hand_body
+
+    body = load_hand_body(hand)
+    cfg = make_cfg("task=grasp")
+    fix_embodiment(cfg, body)
+    want = {("point" if k == "point_pads" else k): v for k, v in asdict(body).items()}
+    for seed in (0, 5):
+        assert _body(_reset(cfg, seed).physics) == pytest.approx(want)
+
+
+def test_a_bad_hand_body_file_fails_naming_the_key(tmp_path):
+    from vdemo.envs.embodiment import load_hand_body
+
+    good = (CONF_DIR / "hand_body" / "panda.yaml").read_text()
+    (tmp_path / "typo.yaml").write_text(good.replace("pad_friction:", "pad_fricton:"))
+    with pytest.raises(ConfigError, match=r"unknown keys \['pad_fricton'\], missing \['pad_friction'\]"):
+        load_hand_body(str(tmp_path / "typo.yaml"))
+    (tmp_path / "neg.yaml").write_text(good.replace("finger_force: 70.0", "finger_force: -1"))
+    with pytest.raises(ConfigError, match="finger_force=-1 must be a number > 0"):
+        load_hand_body(str(tmp_path / "neg.yaml"))
+    with pytest.raises(ConfigError, match="hand=nosuch: no file conf/hand_body/nosuch.yaml"):
+        load_hand_body("nosuch")

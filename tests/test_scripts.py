@@ -165,6 +165,21 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     assert bad.returncode != 0 and "unknown option" in bad.stderr
 
 
+def test_evaluate_holds_a_deployed_hands_body_and_the_strict_side_task(tmp_path):
+    """The deployment-like probe: side grasps alone, the Panda's hand body, over the object."""
+    ev = run("scripts/evaluate.py", "skill=grasp_and_lift", "hand=panda", "start=overhead", "strict=true",
+             "types=[side]", "episodes=1", "seeds=1", f"out={tmp_path / 'probe.json'}")
+    assert ev.returncode == 0, ev.stderr
+    assert "side:" in ev.stdout and "top:" not in ev.stdout
+    for bad, message in (("hand=nosuch", "no file conf/hand_body/nosuch.yaml"),
+                         ("types=[front]", "types=['front']: give grasp types of ['top', 'side']"),
+                         ("strict=maybe", "strict='maybe' must be true or false")):
+        out = run("scripts/evaluate.py", "skill=grasp_and_lift", bad, "episodes=1", "seeds=1")
+        assert out.returncode != 0 and message in out.stderr, (bad, out.stderr)
+    both = run("scripts/evaluate.py", "skill=grasp_and_lift", "hand=panda", "embodiment=random")
+    assert both.returncode != 0 and "give one" in both.stderr
+
+
 def test_make_grasp_states_from_a_packaged_skill(tmp_path):
     out = run("scripts/make_grasp_states.py", "n=2", "policy=skills/grasp_and_lift", f"out={tmp_path / 's'}")
     assert out.returncode == 0, out.stderr

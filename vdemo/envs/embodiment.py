@@ -21,8 +21,12 @@ from dataclasses import dataclass, fields
 
 import mujoco
 import numpy as np
+from omegaconf import OmegaConf
 
+from vdemo.config import ConfigError, repo_path
 from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF
+
+HAND_BODIES = "conf/hand_body"  # <name>.yaml: a deployed hand's body, one value per Embodiment field
 
 
 @dataclass(frozen=True)
@@ -50,6 +54,41 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     e = cfg.env.embodiment
     drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment) if f.name != "point_pads"}
     return Embodiment(**drawn, point_pads=bool(random.uniform() < e.point_pad_fraction))
+
+
+def load_hand_body(name: str) -> Embodiment:
+    """The training gripper's body set to a deployed hand's (``conf/hand_body/<name>.yaml``, or
+    a path to such a file): for evaluations in the training world that hold the body fixed."""
+    path = repo_path(f"{HAND_BODIES}/{name}.yaml")
+    if not path.is_file():
+        path = repo_path(name)
+    if not path.is_file():
+        known = sorted(p.stem for p in repo_path(HAND_BODIES).glob("*.yaml"))
+        raise ConfigError(f"hand={name}: no file {HAND_BODIES}/{name}.yaml or {name}; known: {', '.join(known)}")
+    values = OmegaConf.to_container(OmegaConf.load(path))
+    names = [f.name for f in fields(Embodiment)]
+    if not isinstance(values, dict) or set(values) != set(names):
+        given = set(values) if isinstance(values, dict) else set()
+        raise ConfigError(f"{path}: unknown keys {sorted(given - set(names))}, missing {sorted(set(names) - given)}")
+    for key, value in values.items():
+        if key == "point_pads":
+            if not isinstance(value, bool):
+                raise ConfigError(f"{path}: point_pads={value!r} must be true or false")
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+            raise ConfigError(f"{path}: {key}={value!r} must be a number > 0")
+    return Embodiment(**{k: v if k == "point_pads" else float(v) for k, v in values.items()})
+
+
+def fix_embodiment(cfg, body: Embodiment) -> None:
+    """Collapse ``cfg.env.embodiment``'s draw to ``body``: every episode gets that body (the
+    draw still runs, so the episodes' other random numbers are those of a drawn world)."""
+    e = cfg.env.embodiment
+    e.enabled, e.training_fraction = True, 0.0
+    for f in fields(Embodiment):
+        if f.name != "point_pads":
+            value = getattr(body, f.name)
+            setattr(e, f.name, [value, value])
+    e.point_pad_fraction = 1.0 if body.point_pads else 0.0
 
 
 def read_embodiment(physics) -> Embodiment:

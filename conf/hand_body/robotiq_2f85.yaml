@@ -1,0 +1,16 @@
+# The training gripper's body set to the Robotiq 2F-85's (`... hand=robotiq_2f85`; see
+# panda.yaml). From Menagerie's robotiq_2f85: pads 22 x 37.5 mm touching in one or two points
+# (ellipsoid pads); the base 0.09 x 0.075 m from above, its face 41 mm behind the pad centres
+# and the inner links 20 mm (a depth margin of 30 mm past the pads' top, the probe's choice
+# between the two); friction 0.65 (0.6-0.7); grip 60 N; 0.9 kg; the arm's tracking as in
+# panda.yaml.
+pad_half_width: 0.011
+pad_half_length: 0.01875
+palm_half_x: 0.045
+palm_half_y: 0.0375
+depth_margin: 0.03
+pad_friction: 0.65
+finger_force: 60.0
+hand_mass: 0.9
+weld_timeconst: 0.01
+point_pads: true
