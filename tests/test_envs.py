@@ -171,6 +171,38 @@ def test_a_grasp_closed_out_of_its_band_counts_only_without_type_at_closing(make
     assert dm.task.grasped == (not at_closing)
 
 
+@pytest.mark.parametrize("limit", [None, 10.0, 25.0])
+def test_side_pads_closed_short_of_level_count_only_within_the_closing_limit(make_cfg, limit):
+    """Pads closed 20 deg short of level (inside the 30 deg side band), held as the hand levels."""
+    extra = [] if limit is None else [f"task.side_closing_max_tilt_deg={limit}"]
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", "task.type_at_closing=true", *extra), seed=0)
+    dm.reset()
+    ph = dm.physics
+    ph.set_object(0.02, 0.12, 0.1)
+    pos, quat = ph.object_pose()
+    ph.set_object_pose([pos[0], pos[1], 0.06], quat)
+    ee = np.array([pos[0], pos[1], 0.06])
+    hand = geo.axis_angle_quat([1, 0, 0], np.deg2rad(70))
+    ph.set_gripper_pose(ee, hand, 0.025)
+    dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array(hand)
+    ph.forward()
+    for _ in range(10):
+        dm.step(act(True))
+    assert dm.task.g_signal and dm.task.type_matches(ph)
+    for angle in np.linspace(np.deg2rad(70), np.pi / 2, 10):
+        dm.task.target_quat = np.array(geo.axis_angle_quat([1, 0, 0], angle))
+        dm.step(act(True))
+    assert dm.task.g_signal
+    assert dm.task.grasped == (limit is None or limit >= 20.0)
+
+
+def test_the_closing_limit_needs_type_at_closing(make_cfg):
+    from vdemo.config import ConfigError, validate
+
+    with pytest.raises(ConfigError, match="side_closing_max_tilt_deg acts only with task.type_at_closing=true"):
+        validate(make_cfg("task.side_closing_max_tilt_deg=10"))
+
+
 def test_dropped_object_is_a_failure(make_cfg):
     dm = make_dm_env(make_cfg("task.grasp_types=[top]", "task.lift_height=0.2"), seed=0)
     dm.reset()

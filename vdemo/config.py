@@ -160,6 +160,10 @@ class TaskConfig:
     # ours: a grasp counts only if its type (and centre) held when the pads closed on the object;
     # false (the paper): also a grasp closed out of its band and turned into it while held
     type_at_closing: bool = False
+    # ours, with type_at_closing: a side grasp's pads must close within this of level (null: the
+    # type's band); closed at 72-78 deg from down while still turning, an arm's fingers turned
+    # the object 8-17 deg as they closed, and place dropped it (docs/results.md)
+    side_closing_max_tilt_deg: float | None = None
     # place
     reward_place: float = 0.1  # R_place, each step in the zone and upright
     n_place: int = 10  # consecutive placed steps for success
@@ -533,6 +537,10 @@ def validate(cfg: DictConfig) -> None:
     if cfg.task.side_centre_offset is not None:
         _range(cfg, "task.side_centre_offset", 0.0, 1.0)
     _range(cfg, "task.side_centre_floor", 0.0, 0.1)
+    if cfg.task.side_closing_max_tilt_deg is not None:
+        _range(cfg, "task.side_closing_max_tilt_deg", 0.0, 90.0)
+        if not cfg.task.type_at_closing:
+            raise ConfigError("task.side_closing_max_tilt_deg acts only with task.type_at_closing=true")
     _range(cfg, "task.upright_max_deg", 0.0, 90.0)
     if cfg.task.name == "push":
         for key, lo, hi in (("task.push_diameter", 0.005, 0.3), ("task.push_distance", 0.0, 0.5)):

@@ -8,7 +8,8 @@ grasp: it earns nothing and cannot succeed; nor, with ``task.side_centre_offset`
 side grasp that holds the object far from its centre height, and, with
 ``task.type_at_closing``, a grasp whose pads closed out of the type's band and that was
 turned into it while held (in deployment the hand's pads do not pivot about the object as
-the training pads do, and the object turned with the hand and dropped).
+the training pads do, and the object turned with the hand and dropped); with
+``task.side_closing_max_tilt_deg`` also one whose pads closed further from level than that.
 """
 
 from __future__ import annotations
@@ -85,6 +86,13 @@ class GraspTask(GripperTask):
         offset = abs(physics.ee_pos()[2] - physics.object_pose()[0][2])
         return offset <= max(t.side_centre_offset * half, t.side_centre_floor)
 
+    def closes_level(self, physics) -> bool:
+        """``task.side_closing_max_tilt_deg``: a side grasp's pads close this near level."""
+        limit = self.cfg.task.side_closing_max_tilt_deg
+        if self.grasp_type != "side" or limit is None:
+            return True
+        return abs(np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN)) - 90.0) <= limit
+
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal
         contacts = physics.contact_summary()
@@ -92,7 +100,7 @@ class GraspTask(GripperTask):
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)
         valid = self.g_signal and self.type_matches(physics) and self.hold_matches(physics)
         if self.g_signal and not was_held:
-            self._closed_ok = valid or not t.type_at_closing
+            self._closed_ok = (valid and self.closes_level(physics)) or not t.type_at_closing
         valid = valid and self._closed_ok
         self._reward = 0.0
         if valid and not self.grasped:
