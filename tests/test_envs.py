@@ -196,6 +196,26 @@ def test_side_pads_closed_short_of_level_count_only_within_the_closing_limit(mak
     assert dm.task.grasped == (limit is None or limit >= 20.0)
 
 
+@pytest.mark.parametrize("limit", [None, 8.0])
+def test_a_lift_with_the_object_turned_in_the_hand_fails_past_the_upright_limit(make_cfg, limit):
+    extra = [] if limit is None else [f"task.lift_upright_max_deg={limit}"]
+    dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", *extra), seed=0)
+    dm.reset()
+    _closed_at_45_deg_and_turned_to_side(dm)
+    dm.task.cfg.task.lift_height = 0.02  # lifting now succeeds, or fails on the tilt
+    tilt = dm.task.object_tilt_deg(dm.physics)
+    assert tilt > 10.0  # the hand turned the held cylinder with it
+    for _ in range(40):
+        ts = dm.step(act(True, dz=0.005))
+        if ts.last():
+            break
+    assert ts.last()
+    if limit is None:
+        assert dm.task.success
+    else:
+        assert not dm.task.success and dm.task.failure == "tilted" and ts.reward == 0.0
+
+
 def test_the_closing_limit_needs_type_at_closing(make_cfg):
     from vdemo.config import ConfigError, validate
 

@@ -164,6 +164,10 @@ class TaskConfig:
     # type's band); closed at 72-78 deg from down while still turning, an arm's fingers turned
     # the object 8-17 deg as they closed, and place dropped it (docs/results.md)
     side_closing_max_tilt_deg: float | None = None
+    # ours: a lift succeeds only with the object's axis within this of vertical, else the
+    # episode fails ("tilted"); null: any tilt (the paper). Place must set a side-held object
+    # upright, and on the Panda it dropped those held 15 deg off or more (docs/results.md)
+    lift_upright_max_deg: float | None = None
     # place
     reward_place: float = 0.1  # R_place, each step in the zone and upright
     n_place: int = 10  # consecutive placed steps for success
@@ -541,6 +545,8 @@ def validate(cfg: DictConfig) -> None:
         _range(cfg, "task.side_closing_max_tilt_deg", 0.0, 90.0)
         if not cfg.task.type_at_closing:
             raise ConfigError("task.side_closing_max_tilt_deg acts only with task.type_at_closing=true")
+    if cfg.task.lift_upright_max_deg is not None:
+        _range(cfg, "task.lift_upright_max_deg", 0.0, 90.0)
     _range(cfg, "task.upright_max_deg", 0.0, 90.0)
     if cfg.task.name == "push":
         for key, lo, hi in (("task.push_diameter", 0.005, 0.3), ("task.push_distance", 0.0, 0.5)):

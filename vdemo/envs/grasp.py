@@ -10,6 +10,7 @@ side grasp that holds the object far from its centre height, and, with
 turned into it while held (in deployment the hand's pads do not pivot about the object as
 the training pads do, and the object turned with the hand and dropped); with
 ``task.side_closing_max_tilt_deg`` also one whose pads closed further from level than that.
+With ``task.lift_upright_max_deg``, a lift with the object tilted further than that fails.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.envs.base_task import GripperTask
-from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
+from vdemo.envs.observations import GRASP_LAYOUT, UP, lifted, observation_fields
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -93,6 +94,10 @@ class GraspTask(GripperTask):
             return True
         return abs(np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN)) - 90.0) <= limit
 
+    @staticmethod
+    def object_tilt_deg(physics) -> float:
+        return float(np.rad2deg(geo.tilt_from(physics.object_axis(), UP)))
+
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal
         contacts = physics.contact_summary()
@@ -108,8 +113,11 @@ class GraspTask(GripperTask):
             self._reward += t.reward_grasp
         self._lost = 0 if valid else self._lost + 1
         if valid and lifted(physics.object_pose()[0][2], self.start_height, t):
-            self.success = True
-            self._reward += t.reward_lift
+            if t.lift_upright_max_deg is not None and self.object_tilt_deg(physics) > t.lift_upright_max_deg:
+                self.failure, self._reward = "tilted", 0.0
+            else:
+                self.success = True
+                self._reward += t.reward_lift
         else:
             self.check_failure(physics, contacts, released=self.grasped and self._lost >= sig.release_patience)
 
