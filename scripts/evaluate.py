@@ -6,13 +6,15 @@
     python scripts/evaluate.py skill=grasp_and_lift skills=runs/skills_trial   (another skills folder)
     python scripts/evaluate.py skill=grasp_and_lift embodiment=random   (gripper bodies drawn per episode)
     python scripts/evaluate.py skill=grasp_and_lift start=overhead   (every grasp over the object; start=spawn: none)
-    python scripts/evaluate.py skill=grasp_and_lift hand=panda start=overhead strict=true types=[side] \
+    python scripts/evaluate.py skill=grasp_and_lift hand=panda start=overhead grasp_task=strict types=[side] \
         episodes=100 seeds=1 first_seed=7   (the deployment-like probe of docs/results.md)
 
-``hand=<name>`` holds the training gripper's body at a deployed hand's (conf/hand_body/); ``strict=true``
-counts a side grasp only if the pads closed in its band and near the object's centre height
-(task.type_at_closing, task.side_centre_offset 0.5 unless the skill has one); ``types=[side]``
-evaluates those grasp types alone.
+``hand=<name>`` holds the training gripper's body at a deployed hand's (conf/hand_body/).
+``grasp_task``: ``trained`` (default) the skill's own task settings; ``paper`` the paper's task
+(a grasp counts whenever held in its band); ``strict`` counts a side grasp only if the pads
+closed in its band and near the object's centre height (task.type_at_closing,
+task.side_centre_offset 0.5 unless the skill has one). ``types=[side]`` evaluates those grasp
+types alone.
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
@@ -21,20 +23,24 @@ replacing the figure stored there.
 
 import json
 import sys
+from dataclasses import fields
 import time
 from pathlib import Path
 
 from vdemo.cli import int_option, parse_options, run_cli
-from vdemo.config import GRASP_TYPES, ConfigError, repo_path
+from vdemo.config import GRASP_TYPES, ConfigError, TaskConfig, repo_path
 from vdemo.envs.embodiment import fix_embodiment, load_hand_body
 from vdemo.skills.policy import load_skill_policy
 from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
-           "save", "embodiment", "start", "hand", "strict", "types")
+           "save", "embodiment", "start", "hand", "grasp_task", "types")
 EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
 STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
+GRASP_TASKS = ("trained", "paper", "strict")
+# the grasp task's keys that are ours, not the paper's: their defaults are the paper's task
+OURS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
 
 def output_path(opts, source: Path) -> Path:
@@ -72,17 +78,21 @@ def main(argv: list[str]) -> None:
     if "hand" in opts and embodiment != "trained":
         raise ConfigError(f"hand={opts.hand} and embodiment={embodiment} both set the gripper's body; give one")
     body = load_hand_body(str(opts.hand)) if "hand" in opts else None
-    strict = opts.get("strict", False)
-    if not isinstance(strict, bool):
-        raise ConfigError(f"strict={strict!r} must be true or false")
+    grasp_task = opts.get("grasp_task", "trained")
+    if grasp_task not in GRASP_TASKS:
+        raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
     types = opts.get("types", GRASP_TYPES)
     types = [types] if isinstance(types, str) else list(types)
     if not types or any(t not in GRASP_TYPES for t in types):
         raise ConfigError(f"types={types}: give grasp types of {list(GRASP_TYPES)}")
-    if (strict or "types" in opts) and cfg.task.name != "grasp":
-        raise ConfigError(f"strict= and types= are for grasp skills, not {cfg.task.name}")
+    if (grasp_task != "trained" or "types" in opts) and cfg.task.name != "grasp":
+        raise ConfigError(f"grasp_task= and types= are for grasp skills, not {cfg.task.name}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
-    if strict:
+    if grasp_task == "paper":
+        defaults = {f.name: f.default for f in fields(TaskConfig)}
+        for key in OURS:
+            setattr(cfg.task, key, defaults[key])
+    elif grasp_task == "strict":
         cfg.task.type_at_closing = True
         if cfg.task.side_centre_offset is None:
             cfg.task.side_centre_offset = 0.5

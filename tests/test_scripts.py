@@ -167,13 +167,13 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
 
 def test_evaluate_holds_a_deployed_hands_body_and_the_strict_side_task(tmp_path):
     """The deployment-like probe: side grasps alone, the Panda's hand body, over the object."""
-    ev = run("scripts/evaluate.py", "skill=grasp_and_lift", "hand=panda", "start=overhead", "strict=true",
+    ev = run("scripts/evaluate.py", "skill=grasp_and_lift", "hand=panda", "start=overhead", "grasp_task=strict",
              "types=[side]", "episodes=1", "seeds=1", f"out={tmp_path / 'probe.json'}")
     assert ev.returncode == 0, ev.stderr
     assert "side:" in ev.stdout and "top:" not in ev.stdout
     for bad, message in (("hand=nosuch", "no file conf/hand_body/nosuch.yaml"),
                          ("types=[front]", "types=['front']: give grasp types of ['top', 'side']"),
-                         ("strict=maybe", "strict='maybe' must be true or false")):
+                         ("grasp_task=loose", "grasp_task=loose: choose one of trained, paper, strict")):
         out = run("scripts/evaluate.py", "skill=grasp_and_lift", bad, "episodes=1", "seeds=1")
         assert out.returncode != 0 and message in out.stderr, (bad, out.stderr)
     both = run("scripts/evaluate.py", "skill=grasp_and_lift", "hand=panda", "embodiment=random")
