@@ -23,8 +23,8 @@ replacing the figure stored there.
 
 import json
 import sys
-from dataclasses import fields
 import time
+from dataclasses import fields
 from pathlib import Path
 
 from vdemo.cli import int_option, parse_options, run_cli

@@ -166,7 +166,7 @@ class TaskConfig:
     side_closing_max_tilt_deg: float | None = None
     # ours: a lift succeeds only with the object's axis within this of vertical, else the
     # episode fails ("tilted"); null: any tilt (the paper). Place must set a side-held object
-    # upright, and on the Panda it dropped those held 15 deg off or more (docs/results.md)
+    # upright, and on the Panda it failed with those held 15 deg off or more (docs/results.md)
     lift_upright_max_deg: float | None = None
     # place
     reward_place: float = 0.1  # R_place, each step in the zone and upright

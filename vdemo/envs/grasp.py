@@ -72,8 +72,13 @@ class GraspTask(GripperTask):
             return focus.object_height
         return stage.object_height
 
+    @staticmethod
+    def hand_tilt_deg(physics) -> float:
+        """The fingers' pointing direction from straight down."""
+        return float(np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN)))
+
     def type_matches(self, physics) -> bool:
-        tilt = np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN))
+        tilt = self.hand_tilt_deg(physics)
         if self.grasp_type == "top":
             return tilt <= self.cfg.task.top_max_tilt_deg
         return abs(tilt - 90.0) <= self.cfg.task.side_max_tilt_deg
@@ -92,7 +97,7 @@ class GraspTask(GripperTask):
         limit = self.cfg.task.side_closing_max_tilt_deg
         if self.grasp_type != "side" or limit is None:
             return True
-        return abs(np.rad2deg(geo.tilt_from(physics.approach_axis(), DOWN)) - 90.0) <= limit
+        return abs(self.hand_tilt_deg(physics) - 90.0) <= limit
 
     @staticmethod
     def object_tilt_deg(physics) -> float:
