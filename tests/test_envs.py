@@ -140,34 +140,37 @@ def test_side_grasps_far_from_the_centre_height_do_not_count(make_cfg, above_cen
     assert dm.task.grasped
 
 
-def _closed_at_45_deg_and_turned_to_side(dm):
-    """Pads closed on a tall cylinder with the fingers 45 deg below horizontal (out of the side
-    band), then the hand turned about the pads' axis until horizontal, still holding."""
+def _closed_and_turned_to_side(dm, close_deg: float = 45.0) -> bool:
+    """Pads closed on a tall cylinder with the fingers ``close_deg`` from straight down, then the
+    hand turned about the pads' axis until horizontal, still holding; returns whether the grasp
+    was of the side type when the pads closed."""
     ph = dm.physics
     ph.set_object(0.02, 0.12, 0.1)
     pos, quat = ph.object_pose()
     ph.set_object_pose([pos[0], pos[1], 0.06], quat)
     ee = np.array([pos[0], pos[1], 0.06])
-    hand = geo.axis_angle_quat([1, 0, 0], np.pi / 4)
+    hand = geo.axis_angle_quat([1, 0, 0], np.deg2rad(close_deg))
     ph.set_gripper_pose(ee, hand, 0.025)
     dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array(hand)
     ph.forward()
     for _ in range(10):
         dm.step(act(True))
-    assert dm.task.g_signal and not dm.task.type_matches(ph)
-    for angle in np.linspace(np.pi / 4, np.pi / 2, 20):
+    assert dm.task.g_signal
+    matched_at_closing = dm.task.type_matches(ph)
+    for angle in np.linspace(np.deg2rad(close_deg), np.pi / 2, 20):
         dm.task.target_quat = np.array(geo.axis_angle_quat([1, 0, 0], angle))
         dm.step(act(True))
     for _ in range(5):
         dm.step(act(True))
     assert dm.task.g_signal and dm.task.type_matches(ph)
+    return matched_at_closing
 
 
 @pytest.mark.parametrize("at_closing", [False, True])
 def test_a_grasp_closed_out_of_its_band_counts_only_without_type_at_closing(make_cfg, at_closing):
     dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", f"task.type_at_closing={at_closing}"), seed=0)
     dm.reset()
-    _closed_at_45_deg_and_turned_to_side(dm)
+    assert not _closed_and_turned_to_side(dm)
     assert dm.task.grasped == (not at_closing)
 
 
@@ -177,22 +180,7 @@ def test_side_pads_closed_short_of_level_count_only_within_the_closing_limit(mak
     extra = [] if limit is None else [f"task.side_closing_max_tilt_deg={limit}"]
     dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", "task.type_at_closing=true", *extra), seed=0)
     dm.reset()
-    ph = dm.physics
-    ph.set_object(0.02, 0.12, 0.1)
-    pos, quat = ph.object_pose()
-    ph.set_object_pose([pos[0], pos[1], 0.06], quat)
-    ee = np.array([pos[0], pos[1], 0.06])
-    hand = geo.axis_angle_quat([1, 0, 0], np.deg2rad(70))
-    ph.set_gripper_pose(ee, hand, 0.025)
-    dm.task.target_pos, dm.task.target_quat = ee.copy(), np.array(hand)
-    ph.forward()
-    for _ in range(10):
-        dm.step(act(True))
-    assert dm.task.g_signal and dm.task.type_matches(ph)
-    for angle in np.linspace(np.deg2rad(70), np.pi / 2, 10):
-        dm.task.target_quat = np.array(geo.axis_angle_quat([1, 0, 0], angle))
-        dm.step(act(True))
-    assert dm.task.g_signal
+    assert _closed_and_turned_to_side(dm, close_deg=70.0)
     assert dm.task.grasped == (limit is None or limit >= 20.0)
 
 
@@ -201,7 +189,7 @@ def test_a_lift_with_the_object_turned_in_the_hand_fails_past_the_upright_limit(
     extra = [] if limit is None else [f"task.lift_upright_max_deg={limit}"]
     dm = make_dm_env(make_cfg("task.grasp_types=[side]", "task.lift_height=0.2", *extra), seed=0)
     dm.reset()
-    _closed_at_45_deg_and_turned_to_side(dm)
+    assert not _closed_and_turned_to_side(dm)
     dm.task.cfg.task.lift_height = 0.02  # lifting now succeeds, or fails on the tilt
     tilt = dm.task.object_tilt_deg(dm.physics)
     assert tilt > 10.0  # the hand turned the held cylinder with it

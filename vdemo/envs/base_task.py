@@ -17,7 +17,7 @@ from omegaconf import OmegaConf
 
 from vdemo import geometry as geo
 from vdemo.envs.embodiment import apply_embodiment, read_embodiment, sample_embodiment
-from vdemo.envs.observations import Layout
+from vdemo.envs.observations import UP, Layout
 from vdemo.envs.velocity import DecisionVelocity
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)
@@ -112,6 +112,11 @@ class GripperTask(base.Task):
             self._velocity.reset()
         self.target_pos = np.array(ee_pos, np.float64)
         self.target_quat = np.array(quat, np.float64)
+
+    @staticmethod
+    def object_tilt_deg(physics) -> float:
+        """The object's axis from vertical."""
+        return float(np.rad2deg(geo.tilt_from(physics.object_axis(), UP)))
 
     def sample_gripper_position(self, min_height: float = 0.0) -> np.ndarray:
         """Uniform in the spawn region, its floor raised to ``min_height`` where that is higher."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.envs.base_task import GripperTask
-from vdemo.envs.observations import GRASP_LAYOUT, UP, lifted, observation_fields
+from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -98,10 +98,6 @@ class GraspTask(GripperTask):
         if self.grasp_type != "side" or limit is None:
             return True
         return abs(self.hand_tilt_deg(physics) - 90.0) <= limit
-
-    @staticmethod
-    def object_tilt_deg(physics) -> float:
-        return float(np.rad2deg(geo.tilt_from(physics.object_axis(), UP)))
 
     def after_step(self, physics):
         t, sig = self.cfg.task, self.cfg.env.grasp_signal

@@ -21,7 +21,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.envs.base_task import GripperTask
-from vdemo.envs.observations import PUSH_LAYOUT, UP, base_centre, observation_fields, within_zone
+from vdemo.envs.observations import PUSH_LAYOUT, base_centre, observation_fields, within_zone
 
 
 class PushTask(GripperTask):
@@ -80,7 +80,7 @@ class PushTask(GripperTask):
         t = self.cfg.task
         contacts = physics.contact_summary()
         corners = physics.object_corners()
-        tilt = np.rad2deg(geo.tilt_from(physics.object_axis(), UP))
+        tilt = self.object_tilt_deg(physics)
         base = base_centre(corners)
         upright = tilt <= t.upright_max_deg
         placed = upright and within_zone(base - physics.zone_pos(), t.zone_radius)
