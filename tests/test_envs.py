@@ -272,6 +272,69 @@ def test_resized_object_matches_a_fresh_compile(make_cfg):
     assert np.allclose(m1.geom_aabb[g], m2.geom_aabb[g])
 
 
+def test_resized_box_matches_a_fresh_compile(make_cfg):
+    import mujoco
+    from dm_control.mujoco import wrapper
+    from vdemo.envs.physics import TrainingPhysics
+    from vdemo.envs.scene import OBJECT_GEOM, build_training_scene
+
+    spec = build_training_scene(timestep=0.005, object_radius=0.02, object_height=0.05, object_mass=0.7,
+                                object_friction=0.6, zone_radius=0.03, pad_friction=1.0, finger_kp=100.0,
+                                finger_force=20.0, finger_timeconst=0.02, impratio=10.0)
+    geom = spec.geom(OBJECT_GEOM)
+    geom.type, geom.size = mujoco.mjtGeom.mjGEOM_BOX, [0.016, 0.016, 0.025]
+    fresh = TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))
+    resized = build_physics(make_cfg())
+    resized.set_object(0.016, 0.05, 0.7, box=True)
+    assert resized.object_is_box() and fresh.object_is_box()
+    assert resized.object_size() == pytest.approx((0.016, 0.05))
+    b, g = fresh._ids()["obj_body"], fresh._ids()["obj_geom"]
+    m1, m2 = fresh.model.ptr, resized.model.ptr
+    assert np.allclose(m1.body_inertia[b], m2.body_inertia[b], rtol=1e-6)
+    for field in ("geom_size", "geom_rbound", "geom_aabb"):
+        assert np.allclose(getattr(m1, field)[g], getattr(m2, field)[g]), field
+    resized.set_object(0.016, 0.05, 0.7)  # and back to a cylinder
+    assert not resized.object_is_box() and resized.object_size() == pytest.approx((0.016, 0.05))
+
+
+def test_box_fraction_draws_boxes_seeded(make_cfg):
+    def shapes(*overrides, seed=0):
+        dm = make_dm_env(make_cfg(*overrides), seed=seed)
+        out = []
+        for _ in range(40):
+            dm.reset()
+            ph = dm.physics
+            out.append(ph.object_is_box())
+            if ph.object_is_box():  # the observed corners are the box's own
+                pos, quat = ph.object_pose()
+                local = (ph.object_corners() - pos) @ geo.quat_to_mat(quat)
+                r, h = ph.object_size()
+                assert np.allclose(np.abs(local), [r, r, h / 2])
+        return out
+
+    assert not any(shapes())
+    drawn = shapes("env.world.object_box_fraction=0.5")
+    assert 10 <= sum(drawn) <= 30
+    assert drawn == shapes("env.world.object_box_fraction=0.5")
+    assert all(shapes("env.world.object_box_fraction=1.0"))
+
+
+def test_box_fraction_is_for_the_grasp_task(make_cfg):
+    with pytest.raises(ConfigError, match="env.world.object_box_fraction"):
+        make_dm_env(make_cfg("task=push", "env.world.object_box_fraction=0.5"), seed=0)
+    with pytest.raises(ConfigError, match="env.world.object_box_fraction"):
+        make_dm_env(make_cfg("env.world.object_box_fraction=1.5"), seed=0)
+
+
+def test_grasp_state_of_a_box_is_refused(make_cfg):
+    from vdemo.envs.grasp_states import GraspStatesError, record_grasp_state
+
+    dm = make_dm_env(make_cfg("env.world.object_box_fraction=1.0"), seed=0)
+    dm.reset()
+    with pytest.raises(GraspStatesError, match="box"):
+        record_grasp_state(dm.physics)
+
+
 def test_target_is_clamped_to_region(make_cfg):
     dm = make_dm_env(make_cfg(), seed=0)
     dm.reset()

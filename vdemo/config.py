@@ -77,6 +77,10 @@ class WorldConfig:
     region_high: list[float] = field(default_factory=lambda: [0.45, 0.3, 0.5])
     region_margin: float = 0.03
     object_diameter: list[float] = field(default_factory=lambda: [0.03, 0.04])
+    # grasp: a share of episodes whose object is a box of square section (its edge the drawn
+    # diameter, its yaw random) instead of a cylinder; deployment has cubes, and side grasps
+    # fine-tuned on cylinders alone lost them (docs/results.md, "What drops them, traced")
+    object_box_fraction: float = 0.0
     object_mass: list[float] = field(default_factory=lambda: [0.5, 1.0])
     object_friction: float = 0.6
 
@@ -523,6 +527,10 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "env.world.overhead_fraction", 0.0, 1.0)
     _interval(cfg, "env.world.overhead_clearance", 0.0, 0.3)
     _range(cfg, "env.world.overhead_radius", 0.0, 0.3)
+    _range(cfg, "env.world.object_box_fraction", 0.0, 1.0)
+    if cfg.env.world.object_box_fraction > 0 and cfg.task.name != "grasp":
+        raise ConfigError(f"env.world.object_box_fraction={cfg.env.world.object_box_fraction} is for task=grasp; "
+                          f"task.name={cfg.task.name!r} draws only cylinders")
     tallest = max(cfg.stage.object_height[1], cfg.stage.focus.object_height[1] if cfg.stage.focus.fraction > 0 else 0.0)
     if tallest + cfg.env.world.spawn_clearance > cfg.env.world.gripper_high[2]:
         raise ConfigError(f"objects up to {tallest} m leave no spawn height under env.world.gripper_high[2]="

@@ -1,4 +1,4 @@
-"""Grasp-and-lift (paper §4.5): reach a cylinder, grasp it top or side as told, lift it.
+"""Grasp-and-lift (paper §4.5): reach a cylinder (or, ours, a box), grasp it top or side as told, lift it.
 
 Rewards: R_grasp once when a grasp of the requested type starts; R_lift when the object is
 ``lift_height`` above its start while still grasped (success, terminal). Failures end the
@@ -45,7 +45,9 @@ class GraspTask(GripperTask):
         self.grasp_type = types[self.random.randint(len(types))]
         radius = self.random.uniform(*w.object_diameter) / 2
         height = self.random.uniform(*self._height_range(stage))
-        physics.set_object(radius, height, self.random.uniform(*w.object_mass))
+        mass = self.random.uniform(*w.object_mass)
+        box = w.object_box_fraction > 0 and self.random.uniform() < w.object_box_fraction
+        physics.set_object(radius, height, mass, box=box)
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))

@@ -1,8 +1,8 @@
 """dm_control ``Physics`` for the training world, with named accessors (suite style).
 
 Object resizing: the pitfall list warns that changing a geom's size does not update mass
-and inertia. ``set_object`` writes size, mass, principal inertia, bounding radius and AABB
-of the cylinder analytically and recomputes the derived constants with ``mj_setConst``;
+and inertia. ``set_object`` writes shape, size, mass, principal inertia, bounding radius and
+AABB of the cylinder (or box) analytically and recomputes the derived constants with ``mj_setConst``;
 a test compares the result with a freshly compiled model.
 """
 
@@ -44,20 +44,34 @@ class TrainingPhysics(Physics):
         return self._id_cache
 
     # ---- object -------------------------------------------------------------------
-    def set_object(self, radius: float, height: float, mass: float) -> None:
+    def set_object(self, radius: float, height: float, mass: float, box: bool = False) -> None:
+        """A cylinder of ``radius``, or with ``box`` a box of square section with half edge ``radius``."""
         m, ids = self.model.ptr, self._ids()
         g, b = ids["obj_geom"], ids["obj_body"]
-        m.geom_size[g] = [radius, height / 2, 0.0]
-        m.geom_rbound[g] = np.hypot(radius, height / 2)
+        if box:
+            m.geom_type[g] = mujoco.mjtGeom.mjGEOM_BOX
+            m.geom_size[g] = [radius, radius, height / 2]
+            m.geom_rbound[g] = np.sqrt(2 * radius**2 + (height / 2) ** 2)
+            ixx, izz = mass * (4 * radius**2 + height**2) / 12.0, mass * 8 * radius**2 / 12.0
+        else:
+            m.geom_type[g] = mujoco.mjtGeom.mjGEOM_CYLINDER
+            m.geom_size[g] = [radius, height / 2, 0.0]
+            m.geom_rbound[g] = np.hypot(radius, height / 2)
+            ixx, izz = mass * (3 * radius**2 + height**2) / 12.0, mass * radius**2 / 2.0
         m.geom_aabb[g] = [0, 0, 0, radius, radius, height / 2]
         m.body_mass[b] = mass
-        ixx = mass * (3 * radius**2 + height**2) / 12.0
-        m.body_inertia[b] = [ixx, ixx, mass * radius**2 / 2.0]
+        m.body_inertia[b] = [ixx, ixx, izz]
         mujoco.mj_setConst(m, self.data.ptr)
 
+    def object_is_box(self) -> bool:
+        return bool(self.model.ptr.geom_type[self._ids()["obj_geom"]] == mujoco.mjtGeom.mjGEOM_BOX)
+
     def object_size(self) -> tuple[float, float]:
-        r, half_h, _ = self.model.ptr.geom_size[self._ids()["obj_geom"]]
-        return float(r), float(2 * half_h)
+        """(radius or half edge, height)."""
+        g = self._ids()["obj_geom"]
+        size = self.model.ptr.geom_size[g]
+        half_h = size[2] if self.object_is_box() else size[1]
+        return float(size[0]), float(2 * half_h)
 
     def object_half_extents(self) -> np.ndarray:
         r, h = self.object_size()
