@@ -2,6 +2,7 @@
 to end with preset=tiny (train, select, package, evaluate) and resumes where a kill stopped it."""
 
 import json
+import shutil
 
 import pandas as pd
 import pytest
@@ -67,6 +68,19 @@ def test_a_recipe_killed_in_its_first_step_resumes(tmp_path):
                          stop_after=("random_height", 1))
     assert resumed["done"] == ["fixed_height"]
     assert list(pd.read_csv(out / "fixed_height" / "metrics.csv")["update"]) == [1, 2, 3, 4]  # 2 phases x 2
+
+
+@pytest.mark.slow
+def test_a_recipe_folder_moved_elsewhere_resumes(tmp_path):
+    out, moved = tmp_path / "exp", tmp_path / "elsewhere"
+    run_recipe(load_config(command(out)), command(out), stop_after=("random_height", 1))
+    shutil.move(out, moved)  # another disk, another machine
+    resumed = run_recipe(load_config(command(moved, "resume=true")), command(moved, "resume=true"),
+                         stop_after=("focus1", 1))
+    assert resumed["done"] == ["fixed_height", "random_height"]
+    assert list(pd.read_csv(moved / "random_height" / "metrics.csv")["update"]) == [1, 2, 3, 4]
+    state = json.loads((moved / state_name("grasp_and_lift")).read_text())["done"]
+    assert state["fixed_height"]["weights"] == "{out}/fixed_height/final.pt"
 
 
 def test_a_recipe_does_not_write_over_another_run(tmp_path):

@@ -163,12 +163,26 @@ def run_recipe(cfg, command_line: list[str], *, stop_after: tuple[str, int] | No
         if step.name in state["done"]:
             continue
         print(f"recipe {cfg.recipe.name}: step {step.name} ({step.kind})")
-        made = RUNNERS[step.kind](cfg, step, out, state["done"], stop_after)
+        made = RUNNERS[step.kind](cfg, step, out, _resolved(state["done"], out), stop_after)
         if made is None:  # stopped (stop_after)
             return {"out": str(out), "done": list(state["done"]), "stopped": step.name}
-        state["done"][step.name] = made
+        state["done"][step.name] = _relative(made, out)
         storage.write_text_atomic(state_path, json.dumps(state, indent=1))
-    return {"out": str(out), "done": list(state["done"]), "stopped": None, "steps": state["done"]}
+    return {"out": str(out), "done": list(state["done"]), "stopped": None, "steps": _resolved(state["done"], out)}
+
+
+def _relative(made: dict, out: Path) -> dict:
+    """A step's outputs inside ``out`` stored as ``{out}/...``, so a moved folder resumes."""
+    def rel(v):
+        if isinstance(v, str) and Path(v).is_absolute() and Path(v).is_relative_to(out):
+            return "{out}/" + Path(v).relative_to(out).as_posix()
+        return v
+    return {k: rel(v) for k, v in made.items()}
+
+
+def _resolved(done: dict, out: Path) -> dict:
+    return {name: {k: v.replace("{out}", str(out)) if isinstance(v, str) else v for k, v in made.items()}
+            for name, made in done.items()}
 
 
 def weights_of(name: str, done: dict) -> Path:

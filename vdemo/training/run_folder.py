@@ -74,7 +74,7 @@ def claim(cfg, run_dir: Path):
                 raise ConfigError(f"resume=true: {run_dir} has no {CHECKPOINT}, so there is nothing to resume; "
                                   "start the run without resume=true")
             saved = ckpt.load(run_dir / CHECKPOINT)
-            check_same_run(saved["config"], cfg, run_dir)
+            check_same_run(saved["config"], cfg, run_dir, written_in=saved.get("run_dir"))
         elif holds_run(run_dir):
             if not cfg.get("overwrite", False):
                 raise ConfigError(f"{run_dir} already holds a training run; pass resume=true to continue it, "
@@ -98,20 +98,27 @@ def flat(tree, prefix: str = "") -> dict:
     return {prefix[:-1]: tree}
 
 
-def config_differences(saved: dict, cfg) -> list[tuple[str, object, object]]:
+def config_differences(saved: dict, cfg, moved: tuple[str, str] | None = None) -> list[tuple[str, object, object]]:
     """(dotted key, stored value, value in ``cfg``) wherever a run's stored config and ``cfg`` differ.
-    A key the schema gained after the run was stored counts as its default (the run ran with it)."""
+    A key the schema gained after the run was stored counts as its default (the run ran with it).
+    ``moved=(old, new)``: the run's folder moved from ``old`` to ``new``, and a stored path
+    beside it (a recipe's earlier step, its demos) counts as moved with it."""
     try:  # the schema fills what it gained since; a key it lost shows as a difference below
         old = flat(OmegaConf.to_container(OmegaConf.merge(OmegaConf.structured(VdemoConfig), saved), resolve=True))
     except (ValueError, KeyError, AttributeError):  # omegaconf's errors derive from these
         old = flat(saved)
     new = flat(OmegaConf.to_container(cfg, resolve=True))
+    if moved is not None:
+        before, after = (str(Path(p).parent) + "/" for p in moved)
+        old = {k: after + v[len(before):] if isinstance(v, str) and v.startswith(before) else v for k, v in old.items()}
     return [(k, old.get(k), new.get(k)) for k in sorted(set(old) | set(new))
             if old.get(k) != new.get(k) and not k.startswith(RESUME_MAY_CHANGE)]
 
 
-def check_same_run(saved: dict, cfg, run_dir: Path) -> None:
-    diff = config_differences(saved, cfg)
+def check_same_run(saved: dict, cfg, run_dir: Path, written_in: str | None = None) -> None:
+    """``written_in``: where the checkpoint was written, if the run has moved since."""
+    here = str(Path(run_dir).resolve())
+    diff = config_differences(saved, cfg, moved=(written_in, here) if written_in and written_in != here else None)
     if diff:
         shown = ", ".join(f"{k} ({a!r} -> {b!r})" for k, a, b in diff[:8])
         more = f" and {len(diff) - 8} more" if len(diff) > 8 else ""

@@ -79,6 +79,7 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         and the lesson's recent outcomes."""
         payload = {"agent": agent.state_dict(), "state": dict(state), "config": OmegaConf.to_container(cfg, resolve=True)}
         if resumable:
+            payload["run_dir"] = str(run_dir.resolve())  # a moved run resumes (run_folder.check_same_run)
             payload["torch_rng"] = torch.get_rng_state()
             payload["outcomes"] = [bool(o) for o in outcomes]
         return ckpt.save_atomic(payload, run_dir / name)
