@@ -24,23 +24,17 @@ replacing the figure stored there.
 import json
 import sys
 import time
-from dataclasses import fields
 from pathlib import Path
 
 from vdemo.cli import int_option, parse_options, run_cli
-from vdemo.config import GRASP_TYPES, ConfigError, TaskConfig, repo_path
-from vdemo.envs.embodiment import fix_embodiment, load_hand_body
+from vdemo.config import GRASP_TYPES, ConfigError, repo_path
 from vdemo.skills.policy import load_skill_policy
-from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config
+from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config, probe_config
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
            "save", "embodiment", "start", "hand", "grasp_task", "types")
 EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
-STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
-GRASP_TASKS = ("trained", "paper", "strict")
-# the grasp task's keys that are ours, not the paper's: their defaults are the paper's task
-OURS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
 
 def output_path(opts, source: Path) -> Path:
@@ -72,36 +66,17 @@ def main(argv: list[str]) -> None:
     embodiment = opts.get("embodiment", "trained")
     if embodiment not in EMBODIMENTS:
         raise ConfigError(f"embodiment={embodiment}: choose one of {', '.join(EMBODIMENTS)}")
-    start = opts.get("start", "trained")
-    if start not in STARTS:
-        raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
     if "hand" in opts and embodiment != "trained":
         raise ConfigError(f"hand={opts.hand} and embodiment={embodiment} both set the gripper's body; give one")
-    body = load_hand_body(str(opts.hand)) if "hand" in opts else None
-    grasp_task = opts.get("grasp_task", "trained")
-    if grasp_task not in GRASP_TASKS:
-        raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
     types = opts.get("types", GRASP_TYPES)
     types = [types] if isinstance(types, str) else list(types)
     if not types or any(t not in GRASP_TYPES for t in types):
         raise ConfigError(f"types={types}: give grasp types of {list(GRASP_TYPES)}")
-    if (grasp_task != "trained" or "types" in opts) and cfg.task.name != "grasp":
+    if "types" in opts and cfg.task.name != "grasp":
         raise ConfigError(f"grasp_task= and types= are for grasp skills, not {cfg.task.name}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
-    if grasp_task == "paper":
-        defaults = {f.name: f.default for f in fields(TaskConfig)}
-        for key in OURS:
-            setattr(cfg.task, key, defaults[key])
-    elif grasp_task == "strict":
-        cfg.task.type_at_closing = True
-        if cfg.task.side_centre_offset is None:
-            cfg.task.side_centre_offset = 0.5
-    if body is not None:
-        fix_embodiment(cfg, body)
-    if start != "trained":  # env.world.overhead_fraction
-        if cfg.task.name != "grasp":
-            raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
-        cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
+    cfg = probe_config(cfg, hand=str(opts.hand) if "hand" in opts else None, start=opts.get("start", "trained"),
+                       grasp_task=opts.get("grasp_task", "trained"))
     if embodiment != "trained":  # the skill's own ranges (the defaults for skills trained before they existed)
         cfg.env.embodiment.enabled = embodiment == "random"
         cfg.env.embodiment.training_fraction = 0.0  # random: every episode drawn

@@ -143,3 +143,23 @@ def test_a_bad_hand_body_file_fails_naming_the_key(tmp_path):
         load_hand_body(str(tmp_path / "neg.yaml"))
     with pytest.raises(ConfigError, match="hand=nosuch: no file conf/hand_body/nosuch.yaml"):
         load_hand_body("nosuch")
+
+
+def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
+    from vdemo.config import ConfigError
+    from vdemo.envs.embodiment import load_hand_body
+    from vdemo.training.evaluate import probe_config
+
+    cfg = probe_config(make_cfg(), hand="panda", start="overhead", grasp_task="strict")
+    assert cfg.env.world.overhead_fraction == 1.0
+    assert cfg.task.type_at_closing and cfg.task.side_centre_offset == 0.5
+    assert cfg.env.embodiment.enabled and cfg.env.embodiment.training_fraction == 0.0
+    body = load_hand_body("panda")
+    assert cfg.env.embodiment.pad_half_width == [body.pad_half_width, body.pad_half_width]
+    paper = probe_config(make_cfg("task.type_at_closing=true", "task.lift_upright_max_deg=8"), grasp_task="paper")
+    assert not paper.task.type_at_closing and paper.task.lift_upright_max_deg is None
+    assert probe_config(make_cfg(), start="spawn").env.world.overhead_fraction == 0.0
+    with pytest.raises(ConfigError, match="start= are for grasp skills"):
+        probe_config(make_cfg("task=place"), start="overhead")
+    with pytest.raises(ConfigError, match="grasp_task=loose"):
+        probe_config(make_cfg(), grasp_task="loose")

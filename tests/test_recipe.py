@@ -45,6 +45,11 @@ def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
     ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "a", "select": "a"}]}, "unique name"),
     ({"chain": [{"name": "p", "package": {"runs": ["nothing"]}}]}, r"package.runs.0='nothing'"),
     ({"skill": "no_such_skill"}, "recipe.skill=no_such_skill"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "s", "select": "a", "probe": {"start": "nowhere"}}]},
+     r"chain.1 \(s\).probe.start=nowhere"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "s", "select": "a", "probe": {"hand": "no_hand"}}]},
+     r"chain.1 \(s\).probe.hand: hand=no_hand"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"], "probe": {"start": "overhead"}}]}, "probe is for select steps"),
 ])
 def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):
     cfg = load_config(command(tmp_path))

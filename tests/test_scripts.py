@@ -124,6 +124,12 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     assert df["mean"].is_monotonic_decreasing and "best:" in sel.stdout
     bad = run("scripts/select_checkpoint.py", str(tmp_path), "episode=1")
     assert bad.returncode != 0 and "unknown option" in bad.stderr
+    probe = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "grasp_types=[side]", "hand=panda",
+                "start=overhead", "grasp_task=strict")  # ranked on the deployment-like probe
+    assert probe.returncode == 0, probe.stderr
+    assert list(pd.read_csv(tmp_path / "selection.csv").columns) == ["checkpoint", "side", "mean"]
+    bad = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "start=nowhere")
+    assert bad.returncode != 0 and "start=nowhere: choose one of" in bad.stderr
     # the chosen snapshot packages with the run's metrics cut at its update
     skill = tmp_path / "skill"
     skill.mkdir()

@@ -35,6 +35,19 @@ class EvaluateStepConfig:
 
 
 @dataclass
+class SelectProbeConfig:
+    """Where a select step ranks the snapshots (``evaluate.py``'s options of the same names);
+    a None falls back to the recipe's ``select_*``."""
+    hand: str | None = None  # conf/hand_body/<hand>.yaml: the training gripper's body held at a deployed hand's
+    start: str = "trained"  # trained, spawn or overhead
+    grasp_task: str = "trained"  # trained, paper or strict
+    grasp_types: list[str] | None = None
+    episodes: int | None = None
+    seeds: int | None = None
+    first_seed: int | None = None
+
+
+@dataclass
 class RecipeStepConfig:
     name: str = ""
     train: list[str] | None = None  # overrides of the root config, after the command line's
@@ -42,6 +55,7 @@ class RecipeStepConfig:
     starts: str | None = None  # train (place): a grasp_states step whose states the episodes start from
     seed_offset: int = 0  # train: the run's seed is the recipe run's seed plus this
     select: str | None = None  # a train step (run with logger.snapshot_every) whose weights are ranked
+    probe: SelectProbeConfig | None = None  # select: where they are ranked (default: the recipe's select_*)
     demos: list[str] | None = None  # overrides for the scripted recorder; written to <out>/<step>
     grasp_states: GraspStatesStepConfig | None = None
     package: PackageStepConfig | None = None

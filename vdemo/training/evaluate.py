@@ -3,10 +3,13 @@ seed, mean over ``seeds`` with a 95% t-interval (paper §4.7)."""
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import numpy as np
 import pandas as pd
 from scipy import stats
 
+from vdemo.config import ConfigError, TaskConfig
 from vdemo.training.policy import (
     deterministic_episode,
     load_policy,
@@ -15,6 +18,10 @@ from vdemo.training.policy import (
 )
 
 FULL_HEIGHT = (0.03, 0.14)  # the paper's cylinder heights: grasp success is reported over all of them
+STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
+GRASP_TASKS = ("trained", "paper", "strict")
+# the grasp task's keys that are ours, not the paper's: their defaults are the paper's task
+OURS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
 
 def run_episodes(policy, cfg, episodes: int, seed: int, grasp_states=None) -> list[bool]:
@@ -53,15 +60,48 @@ def evaluation_config(cfg, object_height=FULL_HEIGHT, grasp_types=("top", "side"
     return cfg
 
 
-def rank_checkpoints(paths, episodes: int, seeds: int, first_seed: int, grasp_types=("top", "side")) -> pd.DataFrame:
+def rank_checkpoints(paths, episodes: int, seeds: int, first_seed: int, grasp_types=("top", "side"),
+                     probe: dict | None = None) -> pd.DataFrame:
     """Deterministic grasp success of each checkpoint (a row each, best mean first). Select on
     seeds other than the report's (``evaluate`` uses 0..seeds-1), so the reported figure of
-    the chosen checkpoint is not the one it was chosen on."""
+    the chosen checkpoint is not the one it was chosen on. ``probe``: ``probe_config``'s
+    settings (a deployed hand's body, the start, the grasp task)."""
     rows = []
     for path in paths:
         policy, cfg = load_policy(path)
-        report = evaluate(policy, evaluation_config(cfg, grasp_types=grasp_types), episodes, seeds, first_seed=first_seed)
+        cfg = probe_config(evaluation_config(cfg, grasp_types=grasp_types), **(probe or {}))
+        report = evaluate(policy, cfg, episodes, seeds, first_seed=first_seed)
         rows.append({"checkpoint": str(path), **{k: r["mean"] for k, r in report.items()}})
     df = pd.DataFrame(rows)
     df["mean"] = df[list(grasp_types)].mean(axis=1)
     return df.sort_values("mean", ascending=False, kind="stable", ignore_index=True)
+
+
+def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_task: str = "trained"):
+    """The grasp world an evaluation measures in, changed in place: ``hand`` holds the training
+    gripper's body at a deployed hand's (conf/hand_body/<hand>.yaml); ``start`` where episodes
+    start (STARTS); ``grasp_task`` which grasps count: ``trained`` the skill's own task,
+    ``paper`` the paper's (a grasp counts whenever held in its band), ``strict`` a side grasp
+    only if its pads closed in its band near the object's centre height."""
+    from vdemo.envs.embodiment import fix_embodiment, load_hand_body
+
+    if start not in STARTS:
+        raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
+    if grasp_task not in GRASP_TASKS:
+        raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
+    if cfg.task.name != "grasp" and (grasp_task != "trained" or start != "trained"):
+        raise ConfigError(f"grasp_task= and start= are for grasp skills, not {cfg.task.name}")
+    body = load_hand_body(hand) if hand is not None else None
+    if grasp_task == "paper":
+        defaults = {f.name: f.default for f in fields(TaskConfig)}
+        for key in OURS:
+            setattr(cfg.task, key, defaults[key])
+    elif grasp_task == "strict":
+        cfg.task.type_at_closing = True
+        if cfg.task.side_centre_offset is None:
+            cfg.task.side_centre_offset = 0.5
+    if body is not None:
+        fix_embodiment(cfg, body)
+    if start != "trained":  # env.world.overhead_fraction
+        cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
+    return cfg

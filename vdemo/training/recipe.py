@@ -91,6 +91,8 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
                 raise ConfigError(f"{where} ({s.name}).train: {error}") from None
         elif step.kind == "select":
             ref("select", s.select, ("train",))
+            if s.probe is not None:
+                _check_probe(s.probe, f"{where} ({s.name}).probe")
         elif step.kind == "demos":
             step.overrides = demo_overrides(cfg, [fill(o, cfg, out) for o in s.demos], out / s.name)
             try:
@@ -116,8 +118,31 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
                                   "with the same out= first, or name a skill (recipe.grasp_skill=skills/grasp_and_lift)")
         elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
             ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
+        if s.get("probe") is not None and step.kind != "select":
+            raise ConfigError(f"{where} ({s.name}).probe is for select steps; this step is {step.kind}")
         steps.append(step)
     return steps
+
+
+def _check_probe(p, where: str) -> None:
+    from vdemo.envs.embodiment import load_hand_body
+    from vdemo.training.evaluate import GRASP_TASKS, STARTS
+
+    if p.start not in STARTS:
+        raise ConfigError(f"{where}.start={p.start}: choose one of {', '.join(STARTS)}")
+    if p.grasp_task not in GRASP_TASKS:
+        raise ConfigError(f"{where}.grasp_task={p.grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
+    for t in p.grasp_types or []:
+        if t not in GRASP_TYPES:
+            raise ConfigError(f"{where}.grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
+    for key in ("episodes", "seeds"):
+        if p[key] is not None and p[key] < 1:
+            raise ConfigError(f"{where}.{key}={p[key]}: give at least 1")
+    if p.hand is not None:
+        try:
+            load_hand_body(p.hand)
+        except Exception as error:  # noqa: BLE001 - a missing or bad hand file, named by the loader
+            raise ConfigError(f"{where}.hand: {error}") from None
 
 
 def fill(value: str, cfg, out: Path) -> str:
@@ -213,15 +238,19 @@ def _train(cfg, step: Step, out: Path, done: dict, stop_after):
 def _select(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.training.evaluate import rank_checkpoints
 
-    e = cfg.recipe
+    e, p = cfg.recipe, step.spec.probe
+    pick = lambda key, default: default if p is None or p[key] is None else p[key]  # noqa: E731
+    episodes, seeds, first = pick("episodes", e.select_episodes), pick("seeds", e.select_seeds), pick("first_seed", e.select_first_seed)
+    types = tuple(pick("grasp_types", e.select_grasp_types))
+    probe = None if p is None else {"hand": p.hand, "start": p.start, "grasp_task": p.grasp_task}
     run = Path(done[step.spec.select]["run"])
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + [run / FINAL]
-    ranking = rank_checkpoints(paths, e.select_episodes, e.select_seeds, e.select_first_seed, tuple(e.select_grasp_types))
+    ranking = rank_checkpoints(paths, episodes, seeds, first, types, probe)
     folder = out / step.name
     folder.mkdir(exist_ok=True)
     ranking.to_csv(folder / "selection.csv", index=False)
     best = ranking.iloc[0]
-    print(f"  chose {best['checkpoint']} (mean {best['mean']:.3f} on seeds {e.select_first_seed}+)")
+    print(f"  chose {best['checkpoint']} (mean {best['mean']:.3f} on seeds {first}+)")
     return {"run": str(run), "weights": str(best["checkpoint"]), "mean": float(best["mean"])}
 
 
