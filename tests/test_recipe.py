@@ -142,3 +142,19 @@ def test_the_tiny_place_chain_records_demos_and_starts_from_the_grasp_skill(tmp_
     assert trained["algo"]["demos"] == str(tmp_path / "place_demos200") and trained["task"]["place_shaping"] == 2.0
     report = json.loads((tmp_path / "place" / "evaluation.json").read_text())
     assert set(report) == {"place"}
+
+
+@pytest.mark.slow
+def test_the_tiny_transfer_chain_ranks_side_snapshots_on_the_probe_and_packages_both_types(tmp_path):
+    """recipe=grasp_and_lift_transfer from the packaged skill (its 512-unit networks: the
+    weights it starts from), every step down to the evaluation."""
+    line = ["recipe=grasp_and_lift_transfer", "preset=tiny", "logger.progress=false", "algo.ppo.hidden=[512,512,512]",
+            f"out={tmp_path}"]
+    result = run_recipe(load_config(line), line)
+    assert result["stopped"] is None and result["done"][-2:] == ["package", "evaluate"]
+    assert list(pd.read_csv(tmp_path / "side_probe" / "selection.csv").columns) == ["checkpoint", "side", "mean"]
+    skill = tmp_path / "grasp_and_lift"
+    side, top = (yaml.safe_load((d / "config.yaml").read_text()) for d in (skill, skill / "top"))
+    assert side["env"]["velocity"] == top["env"]["velocity"] == "decision_mean"
+    assert side["task"]["side_closing_max_tilt_deg"] == 10.0 and side["env"]["world"]["object_box_fraction"] == 0.3
+    assert side["task"]["grasp_types"] == ["side"] and top["task"]["grasp_types"] == ["top"]

@@ -1,0 +1,66 @@
+# Grasp weights meant to carry the transfer to arms without the side-descent hold (issue 16):
+# the side fine-tunes of docs/results.md ("Embodiment fine-tunes" and the sections after it)
+# as one resumable chain from the packaged skill, plus box-shaped objects in the last side
+# step (the side cube was lost there) and top weights that observe velocities the same way:
+#   python scripts/train.py recipe=grasp_and_lift_transfer seed=0 out=runs/transfer_seed0
+# Not yet run whole; the settings are those the sections report (their session scripts were
+# lost with their machine), 7.6 M frames. Every side step trains in the randomised-embodiment
+# world with half the episodes on the training gripper's body, half starting over the object,
+# a weld as stiff as the arms', and each decision's mean velocity observed
+# (env.velocity=decision_mean, the demos recorded so too). The side snapshots are ranked on
+# the deployment-like probe (the Panda's hand body, over the object, the strict side task and
+# the run's own settings) on seed 7, which the report's seeds 0-4 do not share.
+defaults:
+  - recipe_schema
+  - _self_
+
+name: grasp_and_lift_transfer
+skill: grasp_and_lift
+select_episodes: 100
+select_seeds: 1
+select_first_seed: 7
+select_grasp_types: [side]
+chain:
+  - name: demos_dm
+    demos: [task=grasp, stage=random_height, env.velocity=decision_mean]
+  - name: side_dm
+    train: &side [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+                  env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+                  "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+                  "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
+  - name: side_closing
+    init_from: side_dm
+    train: &closing [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+                     env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+                     "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+                     task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+                     "stage.phases=[{name:ppo_bc_closing,frames:1600000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_closing_2
+    init_from: side_closing
+    train: *closing
+  - name: side_probe
+    select: side_closing_2
+    probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: side_level
+    init_from: side_probe
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.side_closing_max_tilt_deg=10, task.lift_upright_max_deg=8, env.world.object_box_fraction=0.3,
+            "stage.phases=[{name:ppo_bc_level,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_weights
+    select: side_level
+    probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: top_dm
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            env.world.overhead_fraction=0.5, init_from=skills/grasp_and_lift/top,
+            "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
+  - name: package
+    package:
+      runs: [side_dm, side_closing, side_closing_2, side_level]
+      weights: side_weights
+      by_grasp_type: {top: top_dm}
+  - name: evaluate
+    evaluate: {}
