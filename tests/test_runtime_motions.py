@@ -204,6 +204,36 @@ def test_a_side_pickup_starts_toward_the_base_with_its_closing_axis_across_the_l
     assert np.degrees(np.arccos(np.clip(R[:, 0] @ geo.quat_to_mat(rt.robot.train_frame_quat())[:, 0], -1, 1))) <= 90.0
 
 
+def test_a_side_pickup_starts_on_a_side_from_which_the_arm_reaches_a_level_grasp(monkeypatch):
+    rt = _runtime()
+    centre, xy, q = rt.object_xyz("target")[:2], np.array([0.3, 0.2]), rt._hand_quat()
+    d, across = rt.cfg.pick.side_from_front, rt._across_closing()
+    for errors, expected in (([0.0, 0.0], xy), ([0.0, 0.05], centre - d * across[0]), ([0.05, 0.0], centre - d * across[1])):
+        monkeypatch.setattr(rt, "_level_side_errors", lambda obj, e=errors: e)
+        start, quat = rt._side_pickup_start("target", xy, q)
+        assert np.allclose(start, expected) and np.allclose(quat, q)  # the hand's yaw kept
+    monkeypatch.setattr(rt, "_level_side_errors", lambda obj: [0.05, 0.05])
+    start, quat = rt._side_pickup_start("target", xy, q)
+    base_xy, base_q = rt._side_start("target", d)
+    assert np.allclose(start, base_xy) and np.allclose(quat, base_q)  # from neither: toward the base
+
+
+def test_the_level_side_check_turns_the_hand_level_toward_each_side(monkeypatch):
+    from vdemo import geometry as geo
+
+    rt = _runtime()
+    asked = []
+    monkeypatch.setattr(rt.robot, "reach_error", lambda p, q: asked.append((p, q)) or 0.0)
+    assert rt._level_side_errors("target") == [0.0, 0.0]
+    closing = geo.quat_to_mat(rt.robot.train_frame_quat())[:, 0]
+    for (p, q), approach in zip(asked, rt._across_closing()):
+        assert np.allclose(p, rt.object_xyz("target"))
+        assert np.allclose(rt.robot.approach_axis_of(q), [approach[0], approach[1], 0.0], atol=1e-6)
+        turned_closing = geo.quat_to_mat(q) @ geo.quat_to_mat(geo.quat_mul(geo.quat_conj(rt._hand_quat()),
+                                                                          rt.robot.train_frame_quat()))[:, 0]
+        assert np.allclose(turned_closing, closing, atol=1e-6)  # turned about the closing axis
+
+
 def test_goal_joints_reach_a_pose_on_the_robot_alone_and_say_when_out_of_reach():
     rt = _runtime()
     robot = rt.robot

@@ -269,6 +269,10 @@ class Robot:
         """Direction the fingers point along (the training frame's -z), as ``Physics.approach_axis``."""
         return -(self.data.xmat[self.ids.ee_body].reshape(3, 3) @ self._R_body_train)[:, 2]
 
+    def approach_axis_of(self, body_quat: np.ndarray) -> np.ndarray:
+        """The same for the ee_body orientation ``body_quat``."""
+        return -(geo.quat_to_mat(body_quat) @ self._R_body_train)[:, 2]
+
     def body_quat_from_train(self, q_train: np.ndarray) -> np.ndarray:
         """ee_body orientation whose training-frame orientation is ``q_train``."""
         R = geo.quat_to_mat(q_train) @ self._R_body_train.T

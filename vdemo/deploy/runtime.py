@@ -354,8 +354,8 @@ class Runtime:
         clear = z0 + spec.half_extents[2] + self.cfg.pick.approach_clearance
         quat = self._top_grasp_quat(obj) if mode == "top" else self._hand_quat()
         start = np.array([pos[0], pos[1], max(pos[2], clear)])
-        if mode != "top" and self.cfg.pick.side_from_front > 0 and not self._side_grasps_reachable(obj, trained):
-            start[:2], quat = self._side_start(obj, self.cfg.pick.side_from_front)
+        if mode != "top" and self.cfg.pick.side_from_front > 0:
+            start[:2], quat = self._side_pickup_start(obj, start[:2], quat)
         if pos[2] < clear or not _same_rotation(quat, self._hand_quat()) or np.linalg.norm(start - pos) > 1e-3:
             self.move_to_pose(start, quat)
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
@@ -388,15 +388,41 @@ class Runtime:
             self.held = obj
         return ok, reason
 
-    def _side_grasps_reachable(self, obj: str, trained) -> bool:
-        """Whether the arm reaches the object's centre with the hand tilted into the skill's
-        side grasp band (90 - task.side_max_tilt_deg from down) toward either side across its
-        closing axis, the two ways the skill approaches from where the hand is."""
-        tilt = np.radians(90.0 - float(trained.task.side_max_tilt_deg))
-        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+    def _side_pickup_start(self, obj: str, xy: np.ndarray, quat: np.ndarray):
+        """Where a side pickUp starts (xy, hand orientation). The skill approaches from the side
+        its hand starts on, along the axis across its closing axis; where the arm reaches a level
+        grasp at the object's centre from both sides, the hand stays where it is; from one side,
+        it starts ``pick.side_from_front`` from the object on that side, its yaw kept; from
+        neither, toward the base (``_side_start``)."""
+        reached = [e < self.cfg.motion.reach_tolerance for e in self._level_side_errors(obj)]
+        if all(reached):
+            return xy, quat
+        distance = self.cfg.pick.side_from_front
+        if any(reached):
+            return self.object_xyz(obj)[:2] - distance * self._across_closing()[reached.index(True)], quat
+        return self._side_start(obj, distance)
+
+    def _across_closing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The two horizontal directions across the hand's closing axis: the ways a side grasp approaches."""
+        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:2, 0]
+        across = np.array([-closing[1], closing[0]]) / max(np.linalg.norm(closing), 1e-9)
+        return across, -across
+
+    def _level_side_errors(self, obj: str) -> list[float]:
+        """The IK's error (on the robot alone) at the object's centre with the hand turned about
+        its closing axis from pointing down to level, pointing each way of ``_across_closing``."""
         centre, q = self.object_xyz(obj), self._hand_quat()
-        return all(self.robot.reach_error(centre, geo.quat_mul(geo.axis_angle_quat(closing, sign * tilt), q))
-                   < self.cfg.motion.reach_tolerance for sign in (1.0, -1.0))
+        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+        errors = []
+        for approach in self._across_closing():
+            for sign in (1.0, -1.0):
+                turned = geo.quat_mul(geo.axis_angle_quat(closing, sign * np.pi / 2), q)
+                if self.robot.approach_axis_of(turned)[:2] @ approach > 0.9:
+                    errors.append(self.robot.reach_error(centre, turned))
+                    break
+            else:  # the hand does not point down: no level grasp by a turn about its closing axis
+                errors.append(float("inf"))
+        return errors
 
     def _side_start(self, obj: str, distance: float):
         """Where a side pickUp starts (``pick.side_from_front``): ``distance`` from the object
