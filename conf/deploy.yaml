@@ -44,7 +44,7 @@ runtime:
     approach_clearance: 0.08  # pickUp starts at least this far above the object's top
     grasp_yaw: clearance      # top pickUp: clearance turns the open hand clear of neighbours; keep
     miss_patience: 60         # pickUp fails after this many decisions closed on nothing (0: never)
-    side_from_front: 0.08     # side pickUp starts this far from the object toward the base (0: where the hand is)
+    side_from_front: 0.08     # side pickUp starts this far from the object on a side whose level grasp the arm reaches, or toward the base (0: where the hand is)
     side_descend_in_band: true  # ASSIST side pickUp: no descent until the hand is in the skill's side grasp band (false: off)
     top_close_centring: 0.005 # ASSIST top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
     top_pick_holds_grip: true # ASSIST top pickUp: the hand stays closed once both pads hold the object

@@ -73,7 +73,7 @@ def main(argv: list[str]) -> None:
     if not types or any(t not in GRASP_TYPES for t in types):
         raise ConfigError(f"types={types}: give grasp types of {list(GRASP_TYPES)}")
     if "types" in opts and cfg.task.name != "grasp":
-        raise ConfigError(f"grasp_task= and types= are for grasp skills, not {cfg.task.name}")
+        raise ConfigError(f"types= is for grasp skills, not {cfg.task.name}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
     cfg = probe_config(cfg, hand=str(opts.hand) if "hand" in opts else None, start=opts.get("start", "trained"),
                        grasp_task=opts.get("grasp_task", "trained"))

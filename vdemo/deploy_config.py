@@ -52,7 +52,7 @@ class PickConfig:
     grasp_yaw: str = MISSING
     miss_patience: int = MISSING
     side_descend_in_band: bool = MISSING
-    side_from_front: float = MISSING  # m; 0: the side pickUp starts where the hand is
+    side_from_front: float = MISSING  # m (Runtime._side_pickup_start); 0: the side pickUp starts where the hand is
     top_close_centring: float = MISSING
     top_pick_holds_grip: bool = MISSING
 
