@@ -159,7 +159,9 @@ def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
     paper = probe_config(make_cfg("task.type_at_closing=true", "task.lift_upright_max_deg=8"), grasp_task="paper")
     assert not paper.task.type_at_closing and paper.task.lift_upright_max_deg is None
     assert probe_config(make_cfg(), start="spawn").env.world.overhead_fraction == 0.0
-    with pytest.raises(ConfigError, match="start= are for grasp skills"):
+    with pytest.raises(ConfigError, match="start=overhead: only grasp skills"):
         probe_config(make_cfg("task=place"), start="overhead")
+    with pytest.raises(ConfigError, match="grasp_task=strict is for grasp skills"):
+        probe_config(make_cfg("task=place"), grasp_task="strict")
     with pytest.raises(ConfigError, match="grasp_task=loose"):
         probe_config(make_cfg(), grasp_task="loose")

@@ -89,8 +89,10 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
         raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
     if grasp_task not in GRASP_TASKS:
         raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
-    if cfg.task.name != "grasp" and (grasp_task != "trained" or start != "trained"):
-        raise ConfigError(f"grasp_task= and start= are for grasp skills, not {cfg.task.name}")
+    if cfg.task.name != "grasp" and start != "trained":
+        raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
+    if cfg.task.name != "grasp" and grasp_task != "trained":
+        raise ConfigError(f"grasp_task={grasp_task} is for grasp skills, not {cfg.task.name}")
     body = load_hand_body(hand) if hand is not None else None
     if grasp_task == "paper":
         defaults = {f.name: f.default for f in fields(TaskConfig)}
