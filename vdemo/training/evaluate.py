@@ -85,10 +85,7 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     only if its pads closed in its band near the object's centre height."""
     from vdemo.envs.embodiment import fix_embodiment, load_hand_body
 
-    if start not in STARTS:
-        raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
-    if grasp_task not in GRASP_TASKS:
-        raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
+    check_probe_options(start, grasp_task)
     if cfg.task.name != "grasp" and start != "trained":
         raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
     if cfg.task.name != "grasp" and grasp_task != "trained":
@@ -107,3 +104,11 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     if start != "trained":  # env.world.overhead_fraction
         cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
     return cfg
+
+
+def check_probe_options(start: str, grasp_task: str) -> None:
+    """``probe_config``'s ``start`` and ``grasp_task`` are known ones (also before any work: recipes)."""
+    if start not in STARTS:
+        raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
+    if grasp_task not in GRASP_TASKS:
+        raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")

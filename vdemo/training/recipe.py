@@ -126,12 +126,12 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
 
 def _check_probe(p, where: str) -> None:
     from vdemo.envs.embodiment import load_hand_body
-    from vdemo.training.evaluate import GRASP_TASKS, STARTS
+    from vdemo.training.evaluate import check_probe_options
 
-    if p.start not in STARTS:
-        raise ConfigError(f"{where}.start={p.start}: choose one of {', '.join(STARTS)}")
-    if p.grasp_task not in GRASP_TASKS:
-        raise ConfigError(f"{where}.grasp_task={p.grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
+    try:
+        check_probe_options(p.start, p.grasp_task)
+    except ConfigError as error:
+        raise ConfigError(f"{where}.{error}") from None
     for t in p.grasp_types or []:
         if t not in GRASP_TYPES:
             raise ConfigError(f"{where}.grasp_types contains {t!r}; allowed: {GRASP_TYPES}")
