@@ -43,6 +43,7 @@ class MotionConfig:
     carry_height: float = MISSING
     carry_lift: float = MISSING
     guided_moves: bool = MISSING
+    arm_table_clearance: float = MISSING  # m (vdemo.deploy.table_clearance); 0: the IK ignores the table
 
 
 @dataclass

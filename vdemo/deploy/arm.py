@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from vdemo import geometry as geo
+from vdemo.deploy.table_clearance import add_table_plane, table_limit
 
 EE_SITE = "vdemo_ee"
 POSTURE_COST = 1e-2  # the IK's pull toward its posture, against the end-effector task's 1.0
@@ -169,7 +170,9 @@ class Robot:
     """Live handle on a robot inside a compiled scene (model + data)."""
 
     def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec,
-                 prefix: str = ROBOT_PREFIX):
+                 prefix: str = ROBOT_PREFIX, table_clearance: float = 0.0):
+        """``table_clearance`` > 0: the IK keeps the arm's links this far above the table top
+        (``deploy.table_clearance``)."""
         self.cfg, self.model, self.data = rcfg, model, data
         name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(
@@ -189,7 +192,10 @@ class Robot:
         self.home_key = key
         # IK runs on the robot alone (same base pose as in the scene: the world origin), so the
         # scene's free objects never enter the QP
-        self.ik_model = load_robot_spec(rcfg).compile()
+        ik_spec = load_robot_spec(rcfg)
+        if table_clearance > 0:
+            add_table_plane(ik_spec)
+        self.ik_model = ik_spec.compile()
         ik_key = mujoco.mj_name2id(self.ik_model, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key)
         self._q_home = self.ik_model.key_qpos[ik_key].copy()
         self._ik_arm = np.array([self.ik_model.jnt_qposadr[mujoco.mj_name2id(self.ik_model, mujoco.mjtObj.mjOBJ_JOINT, j)]
@@ -199,6 +205,11 @@ class Robot:
         self.posture_task = mink.PostureTask(self.ik_model, cost=POSTURE_COST)
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
+        self._static_limits = [self.limits[0]]  # solves on the robot alone that no decision period bounds
+        if table_clearance > 0:
+            table = table_limit(self.ik_model, hand_root(self.ik_model, rcfg), ik_key, table_clearance)
+            self.limits.append(table)
+            self._static_limits.append(table)
         self.q_target = None  # arm joint targets
         # velocity feed-forward (``velocity_feedforward``, ``step``): a position servo, force =
         # kp (ctrl - q) - kd qdot (+ joint damping), trails a target moving at v by
@@ -349,7 +360,7 @@ class Robot:
         joints, solved on the robot alone, with the joint limits, without moving anything."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
-        return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+        return self._iterate(q, pos, body_quat, 0.1, iterations, self._static_limits)
 
     def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> list[tuple[np.ndarray, float]]:
         """[(arm joints, position error)] of the IK solved on the robot alone toward the pose,
@@ -359,7 +370,7 @@ class Robot:
         for start in (self.data.qpos[self.ids.arm_qpos], self._q_home[self._ik_arm]):
             q = self._q_home.copy()
             q[self._ik_arm] = start
-            err = self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+            err = self._iterate(q, pos, body_quat, 0.1, iterations, self._static_limits)
             found.append((self.configuration.q[self._ik_arm].copy(), err))
         return sorted(found, key=lambda f: f[1])
 
@@ -401,6 +412,15 @@ class Robot:
             self.data.ctrl[self.ids.arm_actuators] = np.clip(q0 + (i + 1) / substeps * (q1 - q0) + lead, lo, hi)
             mujoco.mj_step(self.model, self.data)
         self._q_from = q1.copy()
+
+
+def hand_root(model: mujoco.MjModel, rcfg) -> int:
+    """The hand's top body: the gripper model's root where one is attached, else ee_body."""
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, part(rcfg, rcfg.ee_body))
+    if rcfg.gripper_model is not None:
+        while model.body(int(model.body_parentid[body])).name.startswith(rcfg.mount.prefix):
+            body = int(model.body_parentid[body])
+    return body
 
 
 def hand_extents(rcfg, model=None) -> tuple[tuple[float, float], float]:
