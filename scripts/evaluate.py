@@ -11,7 +11,7 @@
 
 ``hand=<name>`` holds the training gripper's body at a deployed hand's (conf/hand_body/).
 ``grasp_task``: ``trained`` (default) the skill's own task settings; ``paper`` the paper's task
-(a grasp counts whenever held in its band); ``strict`` counts a side grasp only if the pads
+on its cylinders (a grasp counts whenever held in its band); ``strict`` counts a side grasp only if the pads
 closed in its band and near the object's centre height (task.type_at_closing,
 task.side_centre_offset 0.5 unless the skill has one). ``types=[side]`` evaluates those grasp
 types alone.
@@ -29,12 +29,11 @@ from pathlib import Path
 from vdemo.cli import int_option, parse_options, run_cli
 from vdemo.config import GRASP_TYPES, ConfigError, repo_path
 from vdemo.skills.policy import load_skill_policy
-from vdemo.training.evaluate import FULL_HEIGHT, evaluate, evaluation_config, probe_config
+from vdemo.training.evaluate import EMBODIMENTS, FULL_HEIGHT, evaluate, evaluation_config, probe_config, set_embodiment
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
            "save", "embodiment", "start", "hand", "grasp_task", "types")
-EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn (env=embodiment); the model's own
 
 
 def output_path(opts, source: Path) -> Path:
@@ -77,9 +76,7 @@ def main(argv: list[str]) -> None:
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
     cfg = probe_config(cfg, hand=str(opts.hand) if "hand" in opts else None, start=opts.get("start", "trained"),
                        grasp_task=opts.get("grasp_task", "trained"))
-    if embodiment != "trained":  # the skill's own ranges (the defaults for skills trained before they existed)
-        cfg.env.embodiment.enabled = embodiment == "random"
-        cfg.env.embodiment.training_fraction = 0.0  # random: every episode drawn
+    set_embodiment(cfg, embodiment)
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged
         from vdemo.envs.grasp_states import load_grasp_states

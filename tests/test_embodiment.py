@@ -156,8 +156,10 @@ def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
     assert cfg.env.embodiment.enabled and cfg.env.embodiment.training_fraction == 0.0
     body = load_hand_body("panda")
     assert cfg.env.embodiment.pad_half_width == [body.pad_half_width, body.pad_half_width]
-    paper = probe_config(make_cfg("task.type_at_closing=true", "task.lift_upright_max_deg=8"), grasp_task="paper")
+    paper = probe_config(make_cfg("task.type_at_closing=true", "task.lift_upright_max_deg=8",
+                                  "env.world.object_box_fraction=0.3"), grasp_task="paper")
     assert not paper.task.type_at_closing and paper.task.lift_upright_max_deg is None
+    assert paper.env.world.object_box_fraction == 0.0  # the paper's objects are cylinders
     assert probe_config(make_cfg(), start="spawn").env.world.overhead_fraction == 0.0
     with pytest.raises(ConfigError, match="start=overhead: only grasp skills"):
         probe_config(make_cfg("task=place"), start="overhead")
@@ -165,3 +167,18 @@ def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
         probe_config(make_cfg("task=place"), grasp_task="strict")
     with pytest.raises(ConfigError, match="grasp_task=loose"):
         probe_config(make_cfg(), grasp_task="loose")
+
+
+def test_set_embodiment_fixes_draws_or_keeps_the_gripper_body(make_cfg):
+    from vdemo.config import ConfigError
+    from vdemo.training.evaluate import set_embodiment
+
+    trained = make_cfg("env=embodiment", "env.embodiment.training_fraction=0.5")
+    assert set_embodiment(trained, "trained").env.embodiment.enabled
+    assert trained.env.embodiment.training_fraction == 0.5
+    fixed = set_embodiment(make_cfg("env=embodiment"), "fixed")
+    assert not fixed.env.embodiment.enabled
+    drawn = set_embodiment(make_cfg("env=embodiment", "env.embodiment.training_fraction=0.5"), "random")
+    assert drawn.env.embodiment.enabled and drawn.env.embodiment.training_fraction == 0.0
+    with pytest.raises(ConfigError, match="embodiment=own"):
+        set_embodiment(make_cfg(), "own")

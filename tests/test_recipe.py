@@ -50,6 +50,10 @@ def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
     ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "s", "select": "a", "probe": {"hand": "no_hand"}}]},
      r"chain.1 \(s\).probe.hand: hand=no_hand"),
     ({"chain": [{"name": "a", "train": ["task=grasp"], "probe": {"start": "overhead"}}]}, "probe is for select steps"),
+    ({"chain": [{"name": "e", "evaluate": {"embodiment": "own"}}]}, r"chain.0 \(e\).evaluate.embodiment=own"),
+    ({"chain": [{"name": "e", "evaluate": {"grasp_task": "loose"}}]}, r"chain.0 \(e\).evaluate.grasp_task=loose"),
+    ({"skill": "place", "chain": [{"name": "e", "evaluate": {"start": "spawn"}}]},
+     r"chain.0 \(e\).evaluate: start and grasp_task are for grasp skills; place observes 'place'"),
 ])
 def test_a_bad_recipe_fails_naming_the_step_and_key(tmp_path, change, message):
     cfg = load_config(command(tmp_path))
@@ -158,3 +162,6 @@ def test_the_tiny_transfer_chain_ranks_side_snapshots_on_the_probe_and_packages_
     assert side["env"]["velocity"] == top["env"]["velocity"] == "decision_mean"
     assert side["task"]["side_closing_max_tilt_deg"] == 10.0 and side["env"]["world"]["object_box_fraction"] == 0.3
     assert side["task"]["grasp_types"] == ["side"] and top["task"]["grasp_types"] == ["top"]
+    steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}
+    how = steps["evaluate"].spec.evaluate  # the report is the paper's world, not the randomised one trained in
+    assert (how.start, how.grasp_task, how.embodiment) == ("spawn", "paper", "fixed")

@@ -31,7 +31,12 @@ class PackageStepConfig:
 
 @dataclass
 class EvaluateStepConfig:
+    """The final report; ``start``, ``grasp_task`` and ``embodiment`` as ``evaluate.py``'s
+    options of the same names (the defaults: the world the skill was trained in)."""
     grasp_states: str | None = None  # place: a grasp_states step giving the starts
+    start: str = "trained"  # trained, spawn or overhead
+    grasp_task: str = "trained"  # trained, paper or strict
+    embodiment: str = "trained"  # trained, random or fixed
 
 
 @dataclass

@@ -62,5 +62,5 @@ chain:
       runs: [side_dm, side_closing, side_closing_2, side_level]
       weights: side_weights
       by_grasp_type: {top: top_dm}
-  - name: evaluate
-    evaluate: {}
+  - name: evaluate  # the paper's world: its task and cylinders, spawn starts, the training gripper's body
+    evaluate: {start: spawn, grasp_task: paper, embodiment: fixed}

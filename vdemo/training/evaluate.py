@@ -20,6 +20,7 @@ from vdemo.training.policy import (
 FULL_HEIGHT = (0.03, 0.14)  # the paper's cylinder heights: grasp success is reported over all of them
 STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone (the paper's); all over the object
 GRASP_TASKS = ("trained", "paper", "strict")
+EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn per episode; the model's own
 # the grasp task's keys that are ours, not the paper's: their defaults are the paper's task
 OURS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
@@ -91,10 +92,11 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     if cfg.task.name != "grasp" and grasp_task != "trained":
         raise ConfigError(f"grasp_task={grasp_task} is for grasp skills, not {cfg.task.name}")
     body = load_hand_body(hand) if hand is not None else None
-    if grasp_task == "paper":
+    if grasp_task == "paper":  # the paper's task, on its objects (cylinders)
         defaults = {f.name: f.default for f in fields(TaskConfig)}
         for key in OURS:
             setattr(cfg.task, key, defaults[key])
+        cfg.env.world.object_box_fraction = 0.0
     elif grasp_task == "strict":
         cfg.task.type_at_closing = True
         if cfg.task.side_centre_offset is None:
@@ -106,9 +108,23 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     return cfg
 
 
-def check_probe_options(start: str, grasp_task: str) -> None:
-    """``probe_config``'s ``start`` and ``grasp_task`` are known ones (also before any work: recipes)."""
+def check_probe_options(start: str, grasp_task: str, embodiment: str = "trained") -> None:
+    """``probe_config``'s ``start`` and ``grasp_task`` and ``set_embodiment``'s choice are known
+    ones (also before any work: recipes)."""
     if start not in STARTS:
         raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
     if grasp_task not in GRASP_TASKS:
         raise ConfigError(f"grasp_task={grasp_task}: choose one of {', '.join(GRASP_TASKS)}")
+    if embodiment not in EMBODIMENTS:
+        raise ConfigError(f"embodiment={embodiment}: choose one of {', '.join(EMBODIMENTS)}")
+
+
+def set_embodiment(cfg, embodiment: str):
+    """The gripper bodies an evaluation uses, changed in place: ``trained`` as the skill was
+    trained; ``random`` every episode drawn from the skill's own ranges; ``fixed`` the
+    training gripper's own body (the paper's world)."""
+    check_probe_options("trained", "trained", embodiment)
+    if embodiment != "trained":
+        cfg.env.embodiment.enabled = embodiment == "random"
+        cfg.env.embodiment.training_fraction = 0.0  # random: every episode drawn
+    return cfg

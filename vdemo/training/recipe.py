@@ -116,12 +116,26 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
                 raise ConfigError(f"{where} ({s.name}).grasp_states.policy: {source} does not exist; a place recipe "
                                   f"starts from recipe.grasp_skill={rc.grasp_skill}: run recipe=grasp_and_lift "
                                   "with the same out= first, or name a skill (recipe.grasp_skill=skills/grasp_and_lift)")
-        elif step.kind == "evaluate" and s.evaluate.grasp_states is not None:
-            ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
+        elif step.kind == "evaluate":
+            if s.evaluate.grasp_states is not None:
+                ref("evaluate.grasp_states", s.evaluate.grasp_states, ("grasp_states",))
+            _check_evaluate(s.evaluate, rc.skill, f"{where} ({s.name}).evaluate")
         if s.get("probe") is not None and step.kind != "select":
             raise ConfigError(f"{where} ({s.name}).probe is for select steps; this step is {step.kind}")
         steps.append(step)
     return steps
+
+
+def _check_evaluate(e, skill: str, where: str) -> None:
+    from vdemo.training.evaluate import check_probe_options
+
+    try:
+        check_probe_options(e.start, e.grasp_task, e.embodiment)
+    except ConfigError as error:
+        raise ConfigError(f"{where}.{error}") from None
+    layout = yaml.safe_load((repo_path("skills") / skill / SPEC).read_text())["implementation"]["observation_layout"]
+    if layout != "grasp" and (e.start, e.grasp_task) != ("trained", "trained"):
+        raise ConfigError(f"{where}: start and grasp_task are for grasp skills; {skill} observes {layout!r}")
 
 
 def _check_probe(p, where: str) -> None:
@@ -302,14 +316,17 @@ def _package(cfg, step: Step, out: Path, done: dict, stop_after):
 def _evaluate(cfg, step: Step, out: Path, done: dict, stop_after):
     from vdemo.envs.grasp_states import load_grasp_states
     from vdemo.skills.policy import load_skill_policy
-    from vdemo.training.evaluate import evaluate, evaluation_config
+    from vdemo.training.evaluate import evaluate, evaluation_config, probe_config, set_embodiment
 
     e = cfg.recipe
     skill_dir = out / e.skill
     policy, skill_cfg = load_skill_policy(skill_dir)
     starts = step.spec.evaluate.grasp_states
     states = load_grasp_states(done[starts]["grasp_states"]) if starts else None
-    report = evaluate(policy, evaluation_config(skill_cfg), e.evaluate_episodes, e.evaluate_seeds, grasp_states=states)
+    how = step.spec.evaluate
+    world = set_embodiment(probe_config(evaluation_config(skill_cfg), start=how.start, grasp_task=how.grasp_task),
+                           how.embodiment)
+    report = evaluate(policy, world, e.evaluate_episodes, e.evaluate_seeds, grasp_states=states)
     path = skill_dir / "evaluation.json"
     storage.write_text_atomic(path, json.dumps(report, indent=1, allow_nan=False))
     for kind, r in report.items():
