@@ -1,4 +1,4 @@
-"""The IK keeps the arm's links above the table (vdemo.deploy.table_clearance)."""
+"""The runtime's moves keep the arm's links above the table (vdemo.deploy.table_clearance)."""
 
 import mujoco
 import numpy as np
@@ -31,12 +31,12 @@ def carry(clearance: float) -> tuple[float, float]:
              and model.body_weldid[model.geom_bodyid[g]] != 0 and model.geom_contype[g] | model.geom_conaffinity[g]]
     fromto, lowest, n = np.zeros(6), np.inf, 175  # 0.0025 m a decision, as a carry moves
     for i in range(1, n + 1):
-        robot.solve_ik(CARRY_FROM + i / n * (CARRY_TO - CARRY_FROM), CARRY_QUAT, 0.05)
+        robot.solve_ik(CARRY_FROM + i / n * (CARRY_TO - CARRY_FROM), CARRY_QUAT, 0.05, extra_limits=robot.move_limits)
         data.qpos[robot.ids.arm_qpos] = robot.q_target
         mujoco.mj_kinematics(model, data)
         lowest = min(lowest, *(mujoco.mj_geomDistance(model, data, g, table, 1.0, fromto) for g in links))
     for _ in range(20):
-        err = robot.solve_ik(CARRY_TO, CARRY_QUAT, 0.05)
+        err = robot.solve_ik(CARRY_TO, CARRY_QUAT, 0.05, extra_limits=robot.move_limits)
     return lowest, err
 
 
@@ -64,4 +64,5 @@ def test_the_table_limit_keeps_the_arm_links_and_leaves_out_the_hand_and_base(na
     assert len(bodies) >= 5 and not bodies & hand and all(ik.body_weldid[b] != 0 for b in bodies)
     assert mujoco.mj_name2id(ik, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) >= 0
     off = Robot(rcfg, model, mujoco.MjData(model), spec)
-    assert mujoco.mj_name2id(off.ik_model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) < 0 and len(off.limits) == 2
+    assert mujoco.mj_name2id(off.ik_model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) < 0 and off.move_limits == ()
+    assert len(robot.move_limits) == 1 and len(robot.limits) == 2  # a skill's IK (solve_ik alone) ignores the table

@@ -171,8 +171,8 @@ class Robot:
 
     def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec,
                  prefix: str = ROBOT_PREFIX, table_clearance: float = 0.0):
-        """``table_clearance`` > 0: the IK keeps the arm's links this far above the table top
-        (``deploy.table_clearance``)."""
+        """``table_clearance`` > 0: ``move_limits`` keep the arm's links this far above the table
+        top (``deploy.table_clearance``)."""
         self.cfg, self.model, self.data = rcfg, model, data
         name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(
@@ -205,11 +205,10 @@ class Robot:
         self.posture_task = mink.PostureTask(self.ik_model, cost=POSTURE_COST)
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
-        self._static_limits = [self.limits[0]]  # solves on the robot alone that no decision period bounds
-        if table_clearance > 0:
-            table = table_limit(self.ik_model, hand_root(self.ik_model, rcfg), ik_key, table_clearance)
-            self.limits.append(table)
-            self._static_limits.append(table)
+        # the runtime's own moves keep the arm off the table; a skill's IK does not: with it, the
+        # Panda's side pickUps of cubes stalled (100 -> 84 %, docs/results.md)
+        self.move_limits = ((table_limit(self.ik_model, hand_root(self.ik_model, rcfg), ik_key, table_clearance),)
+                            if table_clearance > 0 else ())
         self.q_target = None  # arm joint targets
         # velocity feed-forward (``velocity_feedforward``, ``step``): a position servo, force =
         # kp (ctrl - q) - kd qdot (+ joint damping), trails a target moving at v by
@@ -342,14 +341,14 @@ class Robot:
         return err
 
     def predict_line(self, targets, dt: float, postures=None, posture_cost: float = POSTURE_COST,
-                     iterations: int = 3) -> float:
+                     iterations: int = 3, extra_limits=()) -> float:
         """The position error that ``solve_ik`` ends with after one solve per (pos, body_quat)
         of ``targets`` (one per decision; ``postures``: one per decision or None), solved the
         same way on the robot alone: the IK's joints depend only on its own last output, so
         this is what the move would do. Nothing moves."""
         q, err = self._ik_start(), np.inf
         for i, (pos, quat) in enumerate(targets):
-            err = self._iterate(q, pos, quat, dt / iterations, iterations, self.limits,
+            err = self._iterate(q, pos, quat, dt / iterations, iterations, [*self.limits, *extra_limits],
                                 None if postures is None else postures[i], posture_cost)
             q = self._q_home.copy()
             q[self._ik_arm] = self.configuration.q[self._ik_arm]
@@ -360,7 +359,7 @@ class Robot:
         joints, solved on the robot alone, with the joint limits, without moving anything."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
-        return self._iterate(q, pos, body_quat, 0.1, iterations, self._static_limits)
+        return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
 
     def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> list[tuple[np.ndarray, float]]:
         """[(arm joints, position error)] of the IK solved on the robot alone toward the pose,
@@ -370,7 +369,7 @@ class Robot:
         for start in (self.data.qpos[self.ids.arm_qpos], self._q_home[self._ik_arm]):
             q = self._q_home.copy()
             q[self._ik_arm] = start
-            err = self._iterate(q, pos, body_quat, 0.1, iterations, self._static_limits)
+            err = self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
             found.append((self.configuration.q[self._ik_arm].copy(), err))
         return sorted(found, key=lambda f: f[1])
 

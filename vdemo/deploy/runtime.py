@@ -132,7 +132,7 @@ class Runtime:
         postures, cost = self._guide(targets, alphas, n) if self.cfg.motion.guided_moves else (None, POSTURE_COST)
         for i, (p, q) in enumerate(targets):
             self.robot.solve_ik(p, q, self.control_timestep, posture=None if postures is None else postures[i],
-                                posture_cost=cost)
+                                posture_cost=cost, extra_limits=self.robot.move_limits)
             self._decide()
             if (alphas[i] >= 1.0 and np.linalg.norm(self.robot.site_pose()[0] - pos) < self.cfg.motion.reach_tolerance
                     and _same_rotation(self._hand_quat(), body_quat, self.cfg.motion.turn_tolerance_deg)):
@@ -149,7 +149,9 @@ class Runtime:
         stall and the bottle slid out."""
         dt, tol = self.control_timestep, self.cfg.motion.reach_tolerance
         pos, quat = targets[-1]
-        if self.robot.predict_line(targets[:n], dt) < tol / 2 or self.robot.predict_line(targets, dt) < tol:
+        table = self.robot.move_limits
+        if (self.robot.predict_line(targets[:n], dt, extra_limits=table) < tol / 2
+                or self.robot.predict_line(targets, dt, extra_limits=table) < tol):
             return None, POSTURE_COST
         j0 = self.robot.ik_joints()
         for goal, err in self.robot.goal_joints(pos, quat):
@@ -157,7 +159,7 @@ class Runtime:
                 break
             postures = [j0 + a * (goal - j0) for a in alphas]
             for cost in (POSTURE_COST, 10 * POSTURE_COST, 100 * POSTURE_COST):
-                if self.robot.predict_line(targets, dt, postures, cost) < tol:
+                if self.robot.predict_line(targets, dt, postures, cost, extra_limits=table) < tol:
                     return postures, cost
         return None, POSTURE_COST
 

@@ -1,4 +1,4 @@
-"""The IK keeps the arm's links above the table top (mink's ``CollisionAvoidanceLimit``).
+"""The runtime's moves keep the arm's links above the table top (mink's ``CollisionAvoidanceLimit``).
 
 The IK solves on the robot alone, so nothing told it where the table is: carrying a side-held
 bottle from the far corner to the box, the Gen3's IK took its elbow (``half_arm_2_link``)
@@ -7,7 +7,8 @@ stopped 31 mm short ("target not reached (IK)", clear-and-place seed 3, episode 
 the IK model gets the table top as the plane z = 0 of the robot's base frame (the scene's
 table top, ``deploy.tabletop``) and every collision geom of the arm that is clear of the
 plane at the home keyframe keeps ``clearance`` from it. The hand (``deploy.arm.hand_root`` and
-what hangs from it) is left out: the skills bring it down to the table themselves.
+what hangs from it) is left out, and a skill's own IK goes without the limit
+(``Robot.move_limits``): with it, the Panda's side pickUps of cubes stalled, 100 -> 84 %.
 """
 
 from __future__ import annotations
