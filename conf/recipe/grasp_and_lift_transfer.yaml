@@ -3,10 +3,11 @@
 # as one resumable chain from the packaged skill, plus box-shaped objects in the last side
 # step (the side cube was lost there) and top weights that observe velocities the same way:
 #   python scripts/train.py recipe=grasp_and_lift_transfer seed=0 out=runs/transfer_seed0
-# Not yet run whole; the settings are those the sections report (their session scripts were
-# lost with their machine), 7.6 M frames. Every side step trains in the randomised-embodiment
-# world with half the episodes on the training gripper's body, half starting over the object,
-# a weld as stiff as the arms', and each decision's mean velocity observed
+# Run whole at cea51f3 (7.18 M frames, 83 min): not packaged. Without the hold its side cells
+# fall far below the packaged skill's with it (docs/results.md, "The transfer recipe, run
+# whole"): side_level's level-closing rule keeps the hand from short objects' centres.
+# Every side step trains in the randomised-embodiment world with half the episodes on the
+# training gripper's body, half starting over the object, a weld as stiff as the arms', and each decision's mean velocity observed
 # (env.velocity=decision_mean, the demos recorded so too). The side snapshots are ranked on
 # the deployment-like probe (the Panda's hand body, over the object, the strict side task and
 # the run's own settings) on seed 7, which the report's seeds 0-4 do not share.
