@@ -43,7 +43,7 @@ class MotionConfig:
     carry_height: float = MISSING
     carry_lift: float = MISSING
     guided_moves: bool = MISSING
-    arm_table_clearance: float = MISSING  # m (vdemo.deploy.table_clearance); 0: the IK ignores the table
+    arm_table_clearance: float = MISSING  # m (vdemo.deploy.table_clearance); 0: moves ignore the table
 
 
 @dataclass
@@ -224,6 +224,7 @@ def validate_runtime(cfg: DictConfig) -> None:
                                                  "reach_tolerance", "approach_height", "carry_height")))
     _positive(cfg, f"{r}.place.drop_distance")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
+              f"{r}.motion.arm_table_clearance",
               f"{r}.pick.approach_clearance", f"{r}.pick.top_close_centring", f"{r}.pick.side_from_front",
               f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
     _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")

@@ -171,8 +171,8 @@ class Robot:
 
     def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec,
                  prefix: str = ROBOT_PREFIX, table_clearance: float = 0.0):
-        """``table_clearance`` > 0: ``move_limits`` keep the arm's links this far above the table
-        top (``deploy.table_clearance``)."""
+        """``table_clearance`` > 0 (``runtime.motion.arm_table_clearance``): ``move_limits`` keep
+        the arm's links this far above the table top (``vdemo.deploy.table_clearance``)."""
         self.cfg, self.model, self.data = rcfg, model, data
         name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(
