@@ -277,8 +277,8 @@ def test_a_move_the_ik_would_stall_on_is_led_to_the_joints_of_its_goal(monkeypat
     robot = rt.robot
     predict = robot.predict_line
     # the line alone stalls (as a joint at its limit would make it); a guided one reaches
-    monkeypatch.setattr(robot, "predict_line", lambda t, dt, postures=None, cost=None: (
-        1.0 if postures is None else predict(t, dt, postures, cost)))
+    monkeypatch.setattr(robot, "predict_line", lambda t, dt, postures=None, cost=None, **k: (
+        1.0 if postures is None else predict(t, dt, postures, cost, **k)))
     solves = []
     solve = robot.solve_ik
     monkeypatch.setattr(robot, "solve_ik", lambda *a, **k: solves.append(k.get("posture")) or solve(*a, **k))
