@@ -13,8 +13,8 @@
 ``grasp_task``: ``trained`` (default) the skill's own task settings; ``paper`` the paper's task
 on its cylinders (a grasp counts whenever held in its band); ``strict`` counts a side grasp
 only if the pads closed in its band and near the object's centre height
-(task.type_at_closing, task.side_centre_offset 0.5 unless the skill has one). ``types=[side]`` evaluates those grasp
-types alone.
+(task.type_at_closing, task.side_centre_offset 0.5 unless the skill has one).
+``types=[side]`` evaluates those grasp types alone.
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),

@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from vdemo.deploy.arm import Robot, hand_root
+from vdemo.deploy.arm import Robot, hand_root, part, subtree
 from vdemo.deploy.tabletop import TABLE, build_tabletop
 from vdemo.deploy.table_clearance import IK_TABLE, arm_geoms_clear_of_table
 from vdemo.deploy_config import compose_robot_config
@@ -54,12 +54,10 @@ def test_the_table_limit_keeps_the_arm_links_and_leaves_out_the_hand_and_base(na
     model = spec.compile()
     robot = Robot(rcfg, model, mujoco.MjData(model), spec, table_clearance=0.02)
     ik = robot.ik_model
-    hand = {hand_root(ik, rcfg)}
-    for b in range(min(hand) + 1, ik.nbody):
-        if ik.body_parentid[b] in hand:
-            hand.add(b)
+    hand = subtree(ik, hand_root(ik, rcfg))
+    assert mujoco.mj_name2id(ik, mujoco.mjtObj.mjOBJ_BODY, part(rcfg, rcfg.ee_body)) in hand
     key = mujoco.mj_name2id(ik, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key)
-    geoms = arm_geoms_clear_of_table(ik, hand_root(ik, rcfg), key, 0.02)
+    geoms = arm_geoms_clear_of_table(ik, hand, key, 0.02)
     bodies = {int(ik.geom_bodyid[g]) for g in geoms}
     assert len(bodies) >= 5 and not bodies & hand and all(ik.body_weldid[b] != 0 for b in bodies)
     assert mujoco.mj_name2id(ik, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) >= 0

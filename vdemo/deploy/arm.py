@@ -207,8 +207,8 @@ class Robot:
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
         # the runtime's own moves keep the arm off the table; a skill's IK does not: with it, the
         # Panda's side pickUps of cubes stalled (100 -> 84 %, docs/results.md)
-        self.move_limits = ((table_limit(self.ik_model, hand_root(self.ik_model, rcfg), ik_key, table_clearance),)
-                            if table_clearance > 0 else ())
+        self.move_limits = ((table_limit(self.ik_model, subtree(self.ik_model, hand_root(self.ik_model, rcfg)), ik_key,
+                                         table_clearance),) if table_clearance > 0 else ())
         self.q_target = None  # arm joint targets
         # velocity feed-forward (``velocity_feedforward``, ``step``): a position servo, force =
         # kp (ctrl - q) - kd qdot (+ joint damping), trails a target moving at v by
@@ -413,6 +413,15 @@ class Robot:
         self._q_from = q1.copy()
 
 
+def subtree(model: mujoco.MjModel, body: int) -> set[int]:
+    """``body`` and every body below it."""
+    found = {body}
+    for b in range(body + 1, model.nbody):  # MuJoCo numbers a parent before its children
+        if model.body_parentid[b] in found:
+            found.add(b)
+    return found
+
+
 def hand_root(model: mujoco.MjModel, rcfg) -> int:
     """The hand's top body: the gripper model's root where one is attached, else ee_body."""
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, part(rcfg, rcfg.ee_body))
@@ -431,10 +440,7 @@ def hand_extents(rcfg, model=None) -> tuple[tuple[float, float], float]:
     mujoco.mj_resetDataKeyframe(m, d, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key))
     mujoco.mj_forward(m, d)
     hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, part(rcfg, rcfg.ee_body))
-    bodies = {hand}
-    for b in range(hand + 1, m.nbody):  # MuJoCo numbers a parent before its children
-        if m.body_parentid[b] in bodies:
-            bodies.add(b)
+    bodies = subtree(m, hand)
     R = d.xmat[hand].reshape(3, 3) @ body_train_rotation(rcfg)  # columns: closing, across, -approach
     pts = []
     for g in range(m.ngeom):

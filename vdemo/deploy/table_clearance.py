@@ -27,14 +27,10 @@ def add_table_plane(spec: mujoco.MjSpec) -> None:
                             contype=ALL_GROUPS, conaffinity=ALL_GROUPS, group=5)
 
 
-def arm_geoms_clear_of_table(model: mujoco.MjModel, hand_body: int, home_key: int, clearance: float) -> list[int]:
-    """Collision geoms of the arm's moving links (not the hand's) farther than ``clearance``
-    from the table plane at the home keyframe: those that start clear must stay so."""
+def arm_geoms_clear_of_table(model: mujoco.MjModel, hand: set[int], home_key: int, clearance: float) -> list[int]:
+    """Collision geoms of the arm's moving links (not of the ``hand`` bodies) farther than
+    ``clearance`` from the table plane at the home keyframe: those that start clear must stay so."""
     plane = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE)
-    hand = {hand_body}
-    for b in range(hand_body + 1, model.nbody):  # MuJoCo numbers a parent before its children
-        if model.body_parentid[b] in hand:
-            hand.add(b)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, home_key)
     mujoco.mj_kinematics(model, data)
@@ -49,9 +45,9 @@ def arm_geoms_clear_of_table(model: mujoco.MjModel, hand_body: int, home_key: in
     return found
 
 
-def table_limit(model: mujoco.MjModel, hand_body: int, home_key: int, clearance: float) -> mink.CollisionAvoidanceLimit:
+def table_limit(model: mujoco.MjModel, hand: set[int], home_key: int, clearance: float) -> mink.CollisionAvoidanceLimit:
     """The limit for the IK model (built with ``add_table_plane``): active within twice the clearance."""
-    geoms = arm_geoms_clear_of_table(model, hand_body, home_key, clearance)
+    geoms = arm_geoms_clear_of_table(model, hand, home_key, clearance)
     plane = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE)
     return mink.CollisionAvoidanceLimit(model, [(geoms, [plane])], minimum_distance_from_collisions=clearance,
                                         collision_detection_distance=2 * clearance)
