@@ -8,7 +8,7 @@ import pytest
 from vdemo.config import CONF_DIR, ConfigError
 from vdemo.envs.embodiment import apply_embodiment
 from vdemo.envs.make import make_dm_env
-from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF
+from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF, WRIST_INSIDE
 
 
 def _reset(cfg, seed):
@@ -25,7 +25,13 @@ def _body(physics):
             "depth_margin": m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
             "pad_friction": m.geom_friction[pad, 0], "finger_force": m.actuator_forcerange[act, 1],
             "hand_mass": m.body_mass[ids["base"]], "weld_timeconst": m.eq_solref[ids["weld"], 0],
-            "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID}
+            "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID, **_wrist(m, ids["wrist"])}
+
+
+def _wrist(m, wrist):
+    if wrist < 0 or m.geom_size[wrist, 0] <= WRIST_INSIDE[0]:
+        return {"wrist_radius": 0.0, "wrist_length": 0.0}
+    return {"wrist_radius": m.geom_size[wrist, 0], "wrist_length": 2 * m.geom_size[wrist, 1]}
 
 
 @pytest.mark.parametrize("task", ["grasp", "place"])
@@ -96,10 +102,66 @@ def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
 
 @pytest.mark.parametrize("key, value", [("pad_half_width", "[0.02,0.01]"), ("finger_force", "[0,10]"),
                                         ("point_pad_fraction", "1.5"),
-                                        ("training_fraction", "-0.1")])
+                                        ("training_fraction", "-0.1"), ("wrist_radius", "[0.04,0.03]"),
+                                        ("wrist_radius", "[0.005,0.05]"), ("wrist_length", "[0.05,0.1]")])
 def test_a_bad_range_names_its_key(make_cfg, key, value):
     with pytest.raises(ConfigError, match=f"env.embodiment.{key}"):
         make_cfg("task=grasp", f"env.embodiment.{key}={value}")
+
+
+WRIST = ("env.embodiment.wrist_radius=[0.03,0.06]", "env.embodiment.wrist_length=[0.05,0.12]")
+
+
+def test_a_drawn_wrist_stays_in_its_range_and_leaves_the_other_draws_alone(make_cfg):
+    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(6)]
+    cfg = make_cfg("task=grasp", "env=embodiment", *WRIST)
+    bodies = [_body(_reset(cfg, seed).physics) for seed in range(6)]
+    for body, before in zip(bodies, plain):
+        assert 0.03 <= body["wrist_radius"] <= 0.06 and 0.05 <= body["wrist_length"] <= 0.12
+        assert {k: v for k, v in body.items() if not k.startswith("wrist")} == pytest.approx(
+            {k: v for k, v in before.items() if not k.startswith("wrist")})  # drawn after the others
+        assert before["wrist_radius"] == 0.0
+    own = make_cfg("task=grasp", "env=embodiment", *WRIST, "env.embodiment.training_fraction=1.0")
+    assert _body(_reset(own, 0).physics)["wrist_radius"] == 0.0  # the training gripper has none
+
+
+def test_a_level_hand_low_over_the_table_touches_it_with_its_wrist_only_when_it_has_one(make_cfg):
+    from vdemo import geometry as geo
+
+    for wrist, touches in ((("env.embodiment.wrist_radius=[0.05,0.05]", "env.embodiment.wrist_length=[0.1,0.1]"), True),
+                           ((), False)):
+        cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.palm_half_y=[0.02,0.02]", *wrist)
+        env = _reset(cfg, 0)
+        p = env.physics
+        p.set_object_pose([0.25, 0.25, 0.05], [1, 0, 0, 0])  # out of the way
+        level = geo.axis_angle_quat([1, 0, 0], np.pi / 2)  # fingers horizontal, closing along x
+        p.set_gripper_pose([0.0, 0.0, 0.03], level, 0.025)  # palm 1 cm clear, a 5 cm wrist below the top
+        mujoco.mj_forward(p.model.ptr, p.data.ptr)
+        assert p.contact_summary()["gripper_table"] == touches
+
+
+def test_a_rim_stands_beside_the_object_in_its_share_of_episodes_and_counts_as_a_collision(make_cfg):
+    cfg = make_cfg("task=grasp", "env.world.rim_fraction=0.5", "env.world.rim_distance=[0.1,0.2]",
+                   "env.world.rim_height=[0.02,0.035]")
+    env = make_dm_env(cfg, seed=2)
+    placed = []
+    for _ in range(16):
+        env.reset()
+        p, ids = env.physics, env.physics._ids()
+        at = p.data.ptr.mocap_pos[ids["rim_mocap"]]
+        placed.append(at[2] == 0.0)
+        if placed[-1]:
+            gap = np.linalg.norm(at[:2] - p.object_pose()[0][:2]) - 0.005
+            assert 0.1 - 1e-9 <= gap <= 0.2 + 1e-9
+            assert 0.02 <= 2 * p.model.ptr.geom_size[ids["rim"], 2] <= 0.035
+            top = p.model.ptr.geom_size[ids["rim"], 2] * 2
+            p.set_gripper_pose([at[0], at[1], top + 0.015], [1, 0, 0, 0], 0.0)  # closed, its pads 5 mm into it
+            mujoco.mj_forward(p.model.ptr, p.data.ptr)
+            assert p.contact_summary()["gripper_table"]
+    assert 4 <= sum(placed) <= 12
+    with pytest.raises(ConfigError, match="env.world.rim_fraction"):
+        make_cfg("task=place", "env.world.rim_fraction=0.5")
+    assert make_dm_env(make_cfg("task=grasp"), seed=0).physics._ids()["rim"] == -1  # no rim: the world as before
 
 
 def test_place_can_hold_the_grip_whatever_c_says(make_cfg):

@@ -83,6 +83,13 @@ class WorldConfig:
     object_box_fraction: float = 0.0
     object_mass: list[float] = field(default_factory=lambda: [0.5, 1.0])
     object_friction: float = 0.6
+    # grasp: a share of episodes with a low rim standing on the table beside the object, on a
+    # random side (m: height, and its near face's distance from the object's axis), as the
+    # place box's rim stands 0.15 m from a deployed object; an arm's wrist that came down on it
+    # held the hand above a cube (docs/results.md). The hand touching it is a collision.
+    rim_fraction: float = 0.0
+    rim_height: list[float] = field(default_factory=lambda: [0.02, 0.035])
+    rim_distance: list[float] = field(default_factory=lambda: [0.1, 0.2])
 
 
 @dataclass
@@ -115,6 +122,11 @@ class EmbodimentConfig:
     # it, in free motion at 0.1 m/s, the Panda 0.3-2.5 mm, the Gen3 0.2-0.3 mm (docs/results.md).
     # 0.02-0.06 until 2026-12-17, where the push skill fell to 18 %
     weld_timeconst: list[float] = field(default_factory=lambda: [0.02, 0.03])  # 0.02
+    # a wrist behind the palm (a cylinder about the approach axis from the palm's back face;
+    # 0: none, the training gripper's own): the arms' wrists, Panda 0.044 m in radius from 0.1
+    # to 0.16 m behind the pads, the Gen3's 0.04-0.075 m to 0.18 m (docs/results.md)
+    wrist_radius: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    wrist_length: list[float] = field(default_factory=lambda: [0.0, 0.0])
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
     # share of episodes with the training gripper's own body, not drawn: a fine-tune that
     # saw only drawn bodies lost success on the training gripper (docs/results.md)
@@ -491,6 +503,14 @@ def _embodiment(cfg: DictConfig) -> None:
                          ("pad_friction", 0.1, 3.0), ("finger_force", 5.0, 500.0), ("hand_mass", 0.05, 10.0),
                          ("weld_timeconst", 0.005, 0.2)):
         _interval(cfg, f"{key}.{name}", lo, hi)
+    _interval(cfg, f"{key}.wrist_radius", 0.0, 0.1)
+    _interval(cfg, f"{key}.wrist_length", 0.0, 0.2)
+    e = cfg.env.embodiment
+    if (e.wrist_radius[0] > 0) != (e.wrist_length[0] > 0) or (e.wrist_radius[1] > 0) != (e.wrist_length[1] > 0):
+        raise ConfigError(f"{key}.wrist_radius={list(e.wrist_radius)} and {key}.wrist_length={list(e.wrist_length)}: "
+                          "a wrist has both a radius and a length, or neither (0)")
+    if 0 < e.wrist_radius[0] < 0.01:
+        raise ConfigError(f"{key}.wrist_radius={list(e.wrist_radius)}: a wrist is at least 0.01 m in radius (0: none)")
     _range(cfg, f"{key}.point_pad_fraction", 0.0, 1.0)
     _range(cfg, f"{key}.training_fraction", 0.0, 1.0)
 
@@ -528,6 +548,12 @@ def validate(cfg: DictConfig) -> None:
     _interval(cfg, "env.world.overhead_clearance", 0.0, 0.3)
     _range(cfg, "env.world.overhead_radius", 0.0, 0.3)
     _range(cfg, "env.world.object_box_fraction", 0.0, 1.0)
+    _range(cfg, "env.world.rim_fraction", 0.0, 1.0)
+    _interval(cfg, "env.world.rim_height", 0.005, 0.1)
+    _interval(cfg, "env.world.rim_distance", 0.05, 0.4)
+    if cfg.env.world.rim_fraction > 0 and cfg.task.name != "grasp":
+        raise ConfigError(f"env.world.rim_fraction={cfg.env.world.rim_fraction} is for task=grasp; "
+                          f"task={cfg.task.name} has no rim")
     if cfg.env.world.object_box_fraction > 0 and cfg.task.name != "grasp":
         raise ConfigError(f"env.world.object_box_fraction={cfg.env.world.object_box_fraction} is for task=grasp; "
                           f"task.name={cfg.task.name!r} draws only cylinders")

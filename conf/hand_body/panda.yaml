@@ -6,6 +6,8 @@
 # hand, 70 N; 0.7 kg. The weld's time constant is the arm's tracking, not the hand's: 0.01 s,
 # stiffer than the training gripper's 0.02 s, as the arms with the servo feed-forward trail
 # their targets by 0.3-2.5 mm (docs/results.md, "How far the arms trail their targets").
+# the wrist (link7 and the flange) 0.044 m in radius from the hand's back, 0.1 to 0.16 m
+# behind the pads, measured from the model's collision meshes about the approach axis.
 pad_half_width: 0.0085
 pad_half_length: 0.0085
 palm_half_x: 0.105
@@ -16,3 +18,5 @@ finger_force: 70.0
 hand_mass: 0.7
 weld_timeconst: 0.01
 point_pads: false
+wrist_radius: 0.044
+wrist_length: 0.06

@@ -4,6 +4,8 @@
 # and the inner links 20 mm (a depth margin of 30 mm past the pads' top, the probe's choice
 # between the two); friction 0.65 (0.6-0.7); grip 60 N; 0.9 kg; the arm's tracking as in
 # panda.yaml.
+# the wrist: the 2F-85's coupling and the Gen3's bracelet, 0.04-0.075 m in radius (0.06 taken)
+# from 0.13 to 0.18 m behind the pads, measured from gen3_2f85's collision meshes.
 pad_half_width: 0.011
 pad_half_length: 0.01875
 palm_half_x: 0.045
@@ -14,3 +16,5 @@ finger_force: 60.0
 hand_mass: 0.9
 weld_timeconst: 0.01
 point_pads: true
+wrist_radius: 0.06
+wrist_length: 0.05

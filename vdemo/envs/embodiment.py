@@ -24,9 +24,10 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from vdemo.config import ConfigError, repo_path
-from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF
+from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE
 
 HAND_BODIES = "conf/hand_body"  # <name>.yaml: a deployed hand's body, one value per Embodiment field
+WRIST = ("wrist_radius", "wrist_length")
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,8 @@ class Embodiment:
     hand_mass: float
     weld_timeconst: float  # how far the hand trails its target
     point_pads: bool
+    wrist_radius: float = 0.0  # a wrist behind the palm (0: none)
+    wrist_length: float = 0.0
 
     @property
     def usable_depth(self) -> float:
@@ -52,8 +55,12 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     """One draw from ``env.embodiment``'s ranges (uniform, in field order; the contact model
     by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
     e = cfg.env.embodiment
-    drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment) if f.name != "point_pads"}
-    return Embodiment(**drawn, point_pads=bool(random.uniform() < e.point_pad_fraction))
+    drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment)
+             if f.name not in ("point_pads", *WRIST)}
+    point = bool(random.uniform() < e.point_pad_fraction)
+    if e.wrist_radius[1] > 0:  # drawn last and only when asked: the other draws keep their seeds
+        drawn.update({f: float(random.uniform(*getattr(e, f))) for f in WRIST})
+    return Embodiment(**drawn, point_pads=point)
 
 
 def load_hand_body(name: str) -> Embodiment:
@@ -74,8 +81,10 @@ def load_hand_body(name: str) -> Embodiment:
         if key == "point_pads":
             if not isinstance(value, bool):
                 raise ConfigError(f"{path}: point_pads={value!r} must be true or false")
+        elif key in WRIST and not isinstance(value, bool) and isinstance(value, (int, float)) and value >= 0:
+            continue
         elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
-            raise ConfigError(f"{path}: {key}={value!r} must be a number > 0")
+            raise ConfigError(f"{path}: {key}={value!r} must be a number > 0" + (" (or 0)" if key in WRIST else ""))
     return Embodiment(**{k: v if k == "point_pads" else float(v) for k, v in values.items()})
 
 
@@ -102,7 +111,13 @@ def read_embodiment(physics) -> Embodiment:
         pad_friction=float(m.geom_friction[pad, 0]),
         finger_force=float(m.actuator_forcerange[ids["actuators"][0], 1]),
         hand_mass=float(m.body_mass[ids["base"]]), weld_timeconst=float(m.eq_solref[ids["weld"], 0]),
-        point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID))
+        point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID), **_wrist_of(m, ids["wrist"]))
+
+
+def _wrist_of(m, wrist: int) -> dict:
+    if wrist < 0 or m.geom_size[wrist, 0] <= WRIST_INSIDE[0]:  # none, or inside the palm
+        return {}
+    return {"wrist_radius": float(m.geom_size[wrist, 0]), "wrist_length": float(2 * m.geom_size[wrist, 1])}
 
 
 def apply_embodiment(physics, e: Embodiment) -> None:
@@ -122,9 +137,26 @@ def apply_embodiment(physics, e: Embodiment) -> None:
     m.geom_pos[palm] = [0.0, 0.0, PAD_CENTER_Z + e.usable_depth + PALM_HALF[2]]
     m.geom_rbound[palm] = np.linalg.norm(palm_size)
     m.geom_aabb[palm] = [0, 0, 0, *palm_size]
+    _apply_wrist(m, ids["wrist"], e, palm_top=m.geom_pos[palm, 2] + PALM_HALF[2])
     for a in ids["actuators"]:
         m.actuator_forcerange[a] = [-e.finger_force, e.finger_force]
     base = ids["base"]
     m.body_inertia[base] *= e.hand_mass / m.body_mass[base]
     m.body_mass[base] = e.hand_mass
     m.eq_solref[ids["weld"], 0] = e.weld_timeconst
+
+
+def _apply_wrist(m, wrist: int, e: Embodiment, palm_top: float) -> None:
+    """The wrist from the palm's back face; a body without one leaves it colliding nothing."""
+    if wrist < 0:
+        if e.wrist_radius > 0:
+            raise ConfigError("this body has a wrist, and the world was built without one "
+                              "(env.embodiment.wrist_radius must be > 0 when it is built)")
+        return
+    on = e.wrist_radius > 0
+    size = np.array([e.wrist_radius, e.wrist_length / 2, 0.0]) if on else np.array([*WRIST_INSIDE, 0.0])
+    m.geom_size[wrist] = size
+    m.geom_pos[wrist] = [0.0, 0.0, palm_top + size[1] if on else palm_top - PALM_HALF[2]]
+    m.geom_rbound[wrist] = np.hypot(size[0], size[1])
+    m.geom_aabb[wrist] = [0, 0, 0, size[0], size[0], size[1]]
+    m.geom_rgba[wrist, 3] = float(on)

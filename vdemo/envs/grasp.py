@@ -11,6 +11,8 @@ turned into it while held (in deployment the hand's pads do not pivot about the 
 the training pads do, and the object turned with the hand and dropped); with
 ``task.side_closing_max_tilt_deg`` also one whose pads closed further from level than that.
 With ``task.lift_upright_max_deg``, a lift with the object tilted further than that fails.
+With ``env.world.rim_fraction``, some episodes have a low rim beside the object, which the
+hand must not touch (the place box's rim beside a deployed object).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 from vdemo import geometry as geo
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
+from vdemo.envs.scene import RIM_HALF_THICKNESS
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
@@ -51,6 +54,8 @@ class GraspTask(GripperTask):
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
+        if w.rim_fraction > 0:
+            self._place_rim(physics, xy)
         spawn = self.sample_gripper_position(min_height=height + w.spawn_clearance)
         if w.overhead_fraction > 0 and self.random.uniform() < w.overhead_fraction:
             spawn = self._overhead_start(xy, height)
@@ -61,6 +66,17 @@ class GraspTask(GripperTask):
         self._closed_ok = True
         self._lost = 0
         self._reward = 0.0
+
+    def _place_rim(self, physics, xy) -> None:
+        """``env.world.rim_*``: the rim on a random side of the object, its near face
+        ``rim_distance`` from the object's axis, or, in the other episodes, parked."""
+        w = self.cfg.env.world
+        if self.random.uniform() >= w.rim_fraction:
+            physics.set_rim(None)
+            return
+        a, d, h = self.random.uniform(-np.pi, np.pi), self.random.uniform(*w.rim_distance), self.random.uniform(*w.rim_height)
+        centre = np.asarray(xy) + (d + RIM_HALF_THICKNESS) * np.array([np.cos(a), np.sin(a)])
+        physics.set_rim(centre, a, h)
 
     def _overhead_start(self, xy, height: float) -> np.ndarray:
         """Over the object (``env.world.overhead_*``), uniform in a disc about its axis."""

@@ -46,7 +46,8 @@ def build_physics(cfg) -> TrainingPhysics:
         object_height=cfg.stage.object_height[1], object_mass=w.object_mass[1],
         object_friction=w.object_friction, zone_radius=t.zone_radius,
         pad_friction=p.pad_friction, finger_kp=p.finger_kp, finger_force=p.finger_force,
-        finger_timeconst=p.finger_timeconst, impratio=p.impratio,
+        finger_timeconst=p.finger_timeconst, impratio=p.impratio, rim=w.rim_fraction > 0,
+        wrist=cfg.env.embodiment.enabled and cfg.env.embodiment.wrist_radius[1] > 0,
     )
     return TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))
 

@@ -13,7 +13,7 @@ import numpy as np
 from dm_control.mujoco import Physics
 
 from vdemo import geometry as geo
-from vdemo.envs.scene import OBJECT, OBJECT_GEOM, TABLE_GEOM, ZONE
+from vdemo.envs.scene import OBJECT, OBJECT_GEOM, PARKED, RIM, RIM_GEOM, TABLE_GEOM, ZONE
 from vdemo.robots.floating_gripper import FINGER_TRAVEL, NAMES, PAD_CENTER_Z
 
 
@@ -36,6 +36,8 @@ class TrainingPhysics(Physics):
                 target_mocap=m.body_mocapid[body(NAMES.target)],
                 zone_mocap=m.body_mocapid[body(ZONE)],
                 left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad), palm=geom(NAMES.palm),
+                wrist=geom(NAMES.wrist), rim=geom(RIM_GEOM),  # -1: this world has none
+                rim_mocap=m.body_mocapid[body(RIM)] if body(RIM) >= 0 else -1,
                 gripper_geom_set=frozenset(gripper_geoms),
                 base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),
                 fingers_qpos=(jnt(NAMES.left_joint), jnt(NAMES.right_joint)),
@@ -157,7 +159,7 @@ class TrainingPhysics(Physics):
         ids, m, d = self._ids(), self.model.ptr, self.data.ptr
         left = right = 0.0
         gripper_table = object_table = False
-        obj, table, grip = ids["obj_geom"], ids["table"], ids["gripper_geom_set"]
+        obj, table, rim, grip = ids["obj_geom"], ids["table"], ids["rim"], ids["gripper_geom_set"]
         lpad, rpad = ids["left_pad"], ids["right_pad"]
         force = None
         for i, (a, b) in enumerate(zip(d.contact.geom1.tolist(), d.contact.geom2.tolist())):
@@ -165,6 +167,8 @@ class TrainingPhysics(Physics):
                 other = b if a == table else a
                 gripper_table = gripper_table or other in grip
                 object_table = object_table or other == obj
+            elif a == rim or b == rim:  # the hand on the rim is a collision, as on the table
+                gripper_table = gripper_table or (b if a == rim else a) in grip
             elif a == obj or b == obj:
                 other = b if a == obj else a
                 if other == lpad or other == rpad:
@@ -185,6 +189,21 @@ class TrainingPhysics(Physics):
         return self.is_closing() and both and total > force_threshold
 
     # ---- place zone ---------------------------------------------------------------
+    def set_rim(self, xy=None, yaw: float = 0.0, height: float = 0.0) -> None:
+        """The rim standing on the table at ``xy``, its length across ``yaw``; None: parked
+        under the table. Only in a world built with one (``env.world.rim_fraction``)."""
+        m, d, ids = self.model.ptr, self.data.ptr, self._ids()
+        if xy is None:
+            d.mocap_pos[ids["rim_mocap"]] = PARKED
+            return
+        g = ids["rim"]
+        m.geom_size[g, 2] = height / 2
+        m.geom_pos[g, 2] = height / 2
+        m.geom_rbound[g] = np.linalg.norm(m.geom_size[g])
+        m.geom_aabb[g, 3:] = m.geom_size[g]
+        d.mocap_pos[ids["rim_mocap"]] = [xy[0], xy[1], 0.0]
+        d.mocap_quat[ids["rim_mocap"]] = geo.axis_angle_quat([0, 0, 1], yaw)
+
     def set_zone(self, pos) -> None:
         self.data.ptr.mocap_pos[self._ids()["zone_mocap"]] = pos
 

@@ -15,6 +15,10 @@ OBJECT = "object"
 OBJECT_GEOM = "object_geom"
 TABLE_GEOM = "table"
 ZONE = "target_zone"
+RIM, RIM_GEOM = "rim", "rim_geom"
+RIM_HALF_LENGTH = 0.15  # m along the table: wider than any hand's approach
+RIM_HALF_THICKNESS = 0.005
+PARKED = (0.0, 0.0, -1.0)  # under the table: out of every episode that has no rim
 CAMERA = "front"
 
 
@@ -31,7 +35,11 @@ def build_training_scene(
     finger_force: float,
     finger_timeconst: float,
     impratio: float,
+    rim: bool = False,
+    wrist: bool = False,
 ) -> mujoco.MjSpec:
+    """``rim``: a low wall (a mocap body) that an episode places beside the object or parks
+    under the table; ``wrist``: the gripper's wrist geom (``add_floating_gripper``)."""
     spec = mujoco.MjSpec()
     spec.modelname = "vdemo_training"
     spec.option.timestep = timestep
@@ -63,8 +71,13 @@ def build_training_scene(
         contype=0, conaffinity=0, rgba=[1, 0, 0, 0.4], group=1,
     )
 
+    if rim:
+        body = world.add_body(name=RIM, mocap=True, pos=list(PARKED))
+        body.add_geom(name=RIM_GEOM, type=mujoco.mjtGeom.mjGEOM_BOX, size=[RIM_HALF_THICKNESS, RIM_HALF_LENGTH, 0.01],
+                      pos=[0, 0, 0.01], rgba=[0.6, 0.6, 0.55, 1])
+
     add_floating_gripper(
         spec, pad_friction=pad_friction, finger_kp=finger_kp,
-        finger_force=finger_force, finger_timeconst=finger_timeconst,
+        finger_force=finger_force, finger_timeconst=finger_timeconst, wrist=wrist,
     )
     return spec

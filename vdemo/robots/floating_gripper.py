@@ -28,6 +28,7 @@ PALM_HALF = (0.045, 0.02, 0.04)
 PAD_HALF = (0.004, 0.011, 0.02)  # thickness (x), width (y), length (z)
 PAD_CENTER_Z = -0.03  # pad centre below the palm face: also the end-effector point
 LINK_HALF = (0.006, 0.011, 0.015)
+WRIST_INSIDE = (0.005, 0.005)  # radius, half length of a wrist not drawn: inside the palm, it touches nothing
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,7 @@ class GripperNames:
 
     base: str = "gripper_base"
     palm: str = "palm"
+    wrist: str = "wrist"
     target: str = "gripper_target"
     weld: str = "gripper_weld"
     left_pad: str = "left_pad"
@@ -56,8 +58,11 @@ def add_floating_gripper(
     finger_force: float = 60.0,
     finger_timeconst: float = 0.33,
     weld_solref: tuple[float, float] = (0.02, 1.0),
+    wrist: bool = False,
 ) -> None:
-    """Add the gripper, its mocap target and its actuator to ``spec``'s world body."""
+    """Add the gripper, its mocap target and its actuator to ``spec``'s world body.
+    ``wrist``: also a wrist behind the palm, a cylinder about the approach axis, inside the
+    palm until the embodiment draw sizes it (``vdemo/envs/embodiment.py``)."""
     world = spec.worldbody
     target = world.add_body(name=NAMES.target, mocap=True, pos=[0, 0, 0.3])
     target.add_site(name="target_site", size=[0.004] * 3, rgba=[0, 1, 0, 0.4], group=2)
@@ -69,6 +74,9 @@ def add_floating_gripper(
         pos=[0, 0, PALM_HALF[2]], mass=1.0, rgba=[0.25, 0.25, 0.3, 1],
     )
     base.add_site(name="ee_site", pos=[0, 0, PAD_CENTER_Z], size=[0.003] * 3, group=2)
+    if wrist:  # inside the palm until drawn: MuJoCo's collision flags are fixed at compile time
+        base.add_geom(name=NAMES.wrist, type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[*WRIST_INSIDE, 0],
+                      pos=[0, 0, PALM_HALF[2]], mass=1e-4, rgba=[0.35, 0.35, 0.4, 0])
 
     for side, sign in (("left", -1.0), ("right", 1.0)):
         finger = base.add_body(name=f"{side}_finger_body", gravcomp=1)
