@@ -42,16 +42,40 @@ chain:
   - name: side_probe
     select: side_closing_2
     probe: {hand: panda, start: overhead, grasp_task: strict}
-  - name: side_level
+  - name: side_upright
     init_from: side_probe
+    seed_offset: 3
     train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
             env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
             "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
             task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
-            task.side_closing_max_tilt_deg=10, task.lift_upright_max_deg=8, env.world.object_box_fraction=0.3,
-            "stage.phases=[{name:ppo_bc_level,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+            task.lift_upright_max_deg=8, env.world.object_box_fraction=0.3,
+            "stage.phases=[{name:ppo_bc_upright,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_upright_probe
+    select: side_upright
+    probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: side_rim
+    init_from: side_upright_probe
+    seed_offset: 4
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=8, env.world.object_box_fraction=0.4, env.world.rim_fraction=0.5,
+            "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            "stage.phases=[{name:ppo_bc_rim,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_rim_2
+    init_from: side_rim
+    seed_offset: 5
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.3, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=8, env.world.object_box_fraction=0.4, env.world.rim_fraction=0.5,
+            "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            "stage.phases=[{name:ppo_bc_rim_2,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
   - name: side_weights
-    select: side_level
+    select: side_rim_2
     probe: {hand: panda, start: overhead, grasp_task: strict}
   - name: top_dm
     train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
@@ -60,7 +84,7 @@ chain:
             "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
   - name: package
     package:
-      runs: [side_dm, side_closing, side_closing_2, side_level]
+      runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim, side_rim_2]
       weights: side_weights
       by_grasp_type: {top: top_dm}
   - name: evaluate  # the paper's world: its task and cylinders, spawn starts, the training gripper's body
