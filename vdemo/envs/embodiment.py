@@ -147,7 +147,7 @@ def apply_embodiment(physics, e: Embodiment) -> None:
 
 
 def _apply_wrist(m, wrist: int, e: Embodiment, palm_top: float) -> None:
-    """The wrist from the palm's back face; a body without one leaves it colliding nothing."""
+    """The wrist from the palm's back face; a body without one puts it back inside the palm."""
     if wrist < 0:
         if e.wrist_radius > 0:
             raise ConfigError("this body has a wrist, and the world was built without one "

@@ -188,7 +188,7 @@ class TrainingPhysics(Physics):
         total = summary["left_force"] + summary["right_force"]
         return self.is_closing() and both and total > force_threshold
 
-    # ---- place zone ---------------------------------------------------------------
+    # ---- rim and place zone -------------------------------------------------------
     def set_rim(self, xy=None, yaw: float = 0.0, height: float = 0.0) -> None:
         """The rim standing on the table at ``xy``, its length across ``yaw``; None: parked
         under the table. Only in a world built with one (``env.world.rim_fraction``)."""
