@@ -160,8 +160,8 @@ def test_the_tiny_transfer_chain_ranks_side_snapshots_on_the_probe_and_packages_
     skill = tmp_path / "grasp_and_lift"
     side, top = (yaml.safe_load((d / "config.yaml").read_text()) for d in (skill, skill / "top"))
     assert side["env"]["velocity"] == top["env"]["velocity"] == "decision_mean"
-    assert side["task"]["side_closing_max_tilt_deg"] is None and side["task"]["lift_upright_max_deg"] == 8
-    assert side["env"]["world"]["rim_fraction"] == 0.5 and side["env"]["embodiment"]["wrist_radius"] == [0.03, 0.07]
+    assert side["task"]["side_closing_max_tilt_deg"] is None and side["task"]["lift_upright_max_deg"] == 5
+    assert side["env"]["world"]["rim_fraction"] == 1.0 and side["env"]["embodiment"]["wrist_radius"] == [0.03, 0.07]
     assert list(pd.read_csv(tmp_path / "side_upright_probe" / "selection.csv").columns) == ["checkpoint", "side", "mean"]
     assert side["task"]["grasp_types"] == ["side"] and top["task"]["grasp_types"] == ["top"]
     steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}

@@ -3,14 +3,16 @@
 # as one resumable chain from the packaged skill, and top weights that observe velocities the
 # same way:
 #   python scripts/train.py recipe=grasp_and_lift_transfer seed=0 out=runs/transfer_seed0
-# Run whole at cea51f3 with a level-closing step (side_level) in place of side_upright and
-# side_rim: not packaged, its side cells without the hold far below the packaged skill's with
-# it (docs/results.md, "The transfer recipe, run whole"). side_upright and side_rim replaced
-# it; each was run by hand at 069162e / 7886aa4 with these settings and seeds (seed 0 + the
-# offsets), from that run's side_closing_2 snapshot 80, not yet as one chain; their probe
-# ranked without the Panda's wrist, which conf/hand_body/panda.yaml has since 7886aa4
-# (docs/results.md, "Without the level rule, then with a wrist and a rim"): side cells with
-# the hold off Panda 179, gen3_2f85 161, panda_2f85 191 / 200; side 99.0 % in the paper's world.
+# Run whole at cea51f3 with a level-closing step (side_level) after side_probe: not packaged,
+# its side cells without the hold far below the packaged skill's with it (docs/results.md,
+# "The transfer recipe, run whole"). side_upright, side_rim, side_lift and side_lift_rim
+# replaced it; each was run by hand at 069162e / 7886aa4 with these settings
+# and seeds (seed 0 + the offsets), from that run's side_closing_2 snapshot 80, not yet as one
+# chain (side_lift from side_rim's final weights, which the recipe's init_from takes too);
+# side_upright's probe ranked without the Panda's wrist, which conf/hand_body/panda.yaml has
+# since 7886aa4 (docs/results.md, "Without the level rule, then with a wrist and a rim").
+# Its end, snapshot 64 of side_lift_rim: side cells with the hold off Panda 196, gen3_2f85
+# 146, panda_2f85 189 / 200; side 93.6 % in the paper's world (side_rim: 99.0).
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
@@ -70,8 +72,31 @@ chain:
             task.lift_upright_max_deg=8, env.world.object_box_fraction=0.4, env.world.rim_fraction=0.5,
             "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
             "stage.phases=[{name:ppo_bc_rim,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_lift
+    init_from: side_rim
+    seed_offset: 6
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=5, task.lift_height=0.05, env.world.object_box_fraction=0.4,
+            env.world.rim_fraction=0.5, "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            "stage.phases=[{name:ppo_bc_lift,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_lift_probe
+    select: side_lift
+    probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: side_lift_rim
+    init_from: side_lift_probe
+    seed_offset: 7
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=5, task.lift_height=0.05, env.world.object_box_fraction=0.4,
+            env.world.rim_fraction=1.0, "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            "stage.phases=[{name:ppo_bc_lift_rim,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
   - name: side_weights
-    select: side_rim
+    select: side_lift_rim
     probe: {hand: panda, start: overhead, grasp_task: strict}
   - name: top_dm
     train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
@@ -80,7 +105,7 @@ chain:
             "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
   - name: package
     package:
-      runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim]
+      runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim, side_lift, side_lift_rim]
       weights: side_weights
       by_grasp_type: {top: top_dm}
   - name: evaluate  # the paper's world: its task and cylinders, spawn starts, the training gripper's body
