@@ -205,6 +205,7 @@ class Robot:
         self.posture_task = mink.PostureTask(self.ik_model, cost=POSTURE_COST)
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
+        self._joint_range = self.limits[:1]  # solves on the robot alone that no decision period bounds
         # the runtime's own moves keep the arm off the table; a skill's IK does not: with it, the
         # Panda's side pickUps of cubes stalled (100 -> 84 %, docs/results.md)
         self.move_limits = ((table_limit(self.ik_model, subtree(self.ik_model, hand_root(self.ik_model, rcfg)), ik_key,
@@ -359,7 +360,7 @@ class Robot:
         joints, solved on the robot alone, with the joint limits, without moving anything."""
         q = self._q_home.copy()
         q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
-        return self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+        return self._iterate(q, pos, body_quat, 0.1, iterations, self._joint_range)
 
     def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> list[tuple[np.ndarray, float]]:
         """[(arm joints, position error)] of the IK solved on the robot alone toward the pose,
@@ -369,7 +370,7 @@ class Robot:
         for start in (self.data.qpos[self.ids.arm_qpos], self._q_home[self._ik_arm]):
             q = self._q_home.copy()
             q[self._ik_arm] = start
-            err = self._iterate(q, pos, body_quat, 0.1, iterations, [self.limits[0]])
+            err = self._iterate(q, pos, body_quat, 0.1, iterations, self._joint_range)
             found.append((self.configuration.q[self._ik_arm].copy(), err))
         return sorted(found, key=lambda f: f[1])
 

@@ -81,9 +81,8 @@ def load_hand_body(name: str) -> Embodiment:
         if key == "point_pads":
             if not isinstance(value, bool):
                 raise ConfigError(f"{path}: point_pads={value!r} must be true or false")
-        elif key in WRIST and not isinstance(value, bool) and isinstance(value, (int, float)) and value >= 0:
-            continue
-        elif isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+        elif (isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0
+              or (value == 0 and key not in WRIST)):  # a wrist may be 0: none
             raise ConfigError(f"{path}: {key}={value!r} must be a number > 0" + (" (or 0)" if key in WRIST else ""))
     return Embodiment(**{k: v if k == "point_pads" else float(v) for k, v in values.items()})
 
