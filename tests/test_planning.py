@@ -6,10 +6,12 @@ import yaml
 
 from conftest import ROOT
 from vdemo.deploy_config import compose_plan_config
-from vdemo.planning.abstraction import Grid, Scene, SceneObject, abstract, restrict
+import numpy as np
+
+from vdemo.planning.abstraction import BOX_INNER, BOX_WALL, Grid, Scene, SceneObject, abstract, box_distance, restrict
 from vdemo.planning.domain import DomainError
 from vdemo.planning.planner import NoPlan, Planner, PlanningLimit, Problem
-from vdemo.planning.problems import make_problem
+from vdemo.planning.problems import make_problem, pick_and_place_scene
 from vdemo.skills.repository import SkillRepository, build_domain, load_domain
 
 GRID = Grid(x=(0.125, 0.351), y=(-0.2, 0.2))  # authors' 0.04 m grid and frame: 6 rows x 10 columns
@@ -138,6 +140,26 @@ def test_abstraction_cells_and_blocking_rule():
     assert ("right_free", "a") not in ab.facts and ("next_blocker", "a", "right", "c") in ab.facts
     assert ("front_free", "a") not in ab.facts  # b sits beside a along the closing axis
     assert ("front_free", "c") in ab.facts
+
+
+def test_box_distance_is_to_the_walls_outside():
+    half = BOX_INNER[0] + BOX_WALL[0]
+    assert box_distance(1.0, 2.0, (1.0, 2.0)) == 0.0
+    assert box_distance(1.0 + half + 0.15, 2.0, (1.0, 2.0)) == pytest.approx(0.15)
+    assert box_distance(1.0 + half + 0.03, 2.0 + half + 0.04, (1.0, 2.0)) == pytest.approx(0.05)
+
+
+def test_pick_and_place_keeps_the_object_the_papers_spacing_from_the_box():
+    """The paper: 0.15 m from the box, i.e. from its walls (the box is 0.25 m wide, a centre
+    spacing of 0.22 m put objects 0.095 m from the rim: bug fixed)."""
+    grid = Grid(x=(0.425, 0.651), y=(-0.2, 0.2))
+    gaps = []
+    for seed in range(300):
+        scene = pick_and_place_scene(np.random.default_rng(seed), grid, box_spacing=0.15)
+        o = scene.objects[0]
+        gaps.append(box_distance(o.x, o.y, scene.box_xy))
+        assert o.y * scene.box_xy[1] < 0  # opposite halves
+    assert min(gaps) >= 0.15 and max(gaps) > 0.25
 
 
 def test_abstraction_rejects_overlap_and_off_grid():

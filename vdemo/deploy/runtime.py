@@ -19,11 +19,12 @@ from vdemo import geometry as geo
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import POSTURE_COST
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw
-from vdemo.deploy.tabletop import BOX_INNER, box_floor_height
+from vdemo.deploy.tabletop import box_floor_height
 from vdemo.envs.observations import UP, base_centre, lifted, set_down, within_zone
 from vdemo.planning.abstraction import (
     BOX,
     BOX_APPROACH,
+    BOX_INNER,
     DISPOSAL,
     Abstraction,
     Grid,

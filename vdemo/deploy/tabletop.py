@@ -12,10 +12,9 @@ import mujoco
 
 from vdemo.deploy.arm import ROBOT_PREFIX, load_robot_spec
 from vdemo.deploy.objects import ObjectSpec, add_object
+from vdemo.planning.abstraction import BOX_INNER, BOX_WALL
 
 TABLE, BOX = "table", "box"
-BOX_INNER = (0.12, 0.12)  # half sizes of the box floor: room for a hand that holds from the side
-BOX_WALL = (0.005, 0.02)  # thickness, height: a tray, so a side-held object's wrist clears the rim
 
 
 def build_tabletop(rcfg, objects: list[tuple[str, ObjectSpec, tuple[float, float]]], box_xy,

@@ -42,6 +42,15 @@ import numpy as np
 
 DIRECTIONS = ("left", "right", "front")
 HOME, BOX, BOX_APPROACH, DISPOSAL = "home", "box", "box_approach", "disposal"
+BOX_INNER = (0.12, 0.12)  # m, half sizes of the box floor: room for a hand that holds from the side
+BOX_WALL = (0.005, 0.02)  # m, thickness, height: a tray, so a side-held object's wrist clears the rim
+
+
+def box_distance(x: float, y: float, box_xy) -> float:
+    """From (x, y) to the box's outside, seen from above (0 inside it)."""
+    dx = max(abs(x - box_xy[0]) - BOX_INNER[0] - BOX_WALL[0], 0.0)
+    dy = max(abs(y - box_xy[1]) - BOX_INNER[1] - BOX_WALL[0], 0.0)
+    return float(np.hypot(dx, dy))
 
 
 @dataclass(frozen=True)

@@ -2,8 +2,8 @@
 
 The one scene sampler of the table (``conf/workspace``), for the planner alone (``plan.py``)
 and for deployment, which builds the same scene in MuJoCo. Pick-and-place: the object and
-the box lie in opposite halves of the table (split at y=0), ``box_spacing`` + 0.07 m apart at
-least (the box's half width). Clear-and-place: obstacle cylinders on grid cells in a
+the box lie in opposite halves of the table (split at y=0), the object ``box_spacing`` from
+the box's walls at least (the paper's 0.15 m from the box). Clear-and-place: obstacle cylinders on grid cells in a
 checkerboard (no two side by side), never in the two rows farthest from the robot; the
 bottle in those two rows; the box beside the table's left edge. Object names are ordered by
 distance from the robot.
@@ -16,10 +16,9 @@ import math
 
 import numpy as np
 
-from vdemo.planning.abstraction import BOX, Grid, Scene, SceneObject, abstract, restrict, segment_distance
+from vdemo.planning.abstraction import BOX, Grid, Scene, SceneObject, abstract, box_distance, restrict, segment_distance
 from vdemo.planning.planner import Problem
 
-BOX_HALF_DIAGONAL = 0.07  # m, beyond box_spacing: the box's floor half width and a margin
 MARGIN = 0.005  # m an arrange scene keeps from every limit of a push
 DRAWS = 2000  # clear-and-place scenes drawn for one with pushable wide blockers (on the Panda ~2 % of 5 obstacles qualify)
 
@@ -31,7 +30,7 @@ def pick_and_place_scene(rng: np.random.Generator, grid: Grid, obj: str = "cylin
         side = rng.choice([-1.0, 1.0])
         ox, oy = rng.uniform(grid.x[0] + 0.03, grid.x[1] - 0.03), side * rng.uniform(0.05, grid.y[1] - 0.03)
         bx, by = rng.uniform(grid.x[0] + 0.05, grid.x[1] - 0.05), -side * rng.uniform(0.12, grid.y[1] + 0.05)
-        if np.hypot(ox - bx, oy - by) >= box_spacing + BOX_HALF_DIAGONAL:
+        if box_distance(ox, oy, (bx, by)) >= box_spacing:
             return Scene([SceneObject(name, ox, oy, 0.02)], box_xy=(bx, by))
     raise RuntimeError("could not sample a pick-and-place scene")
 
