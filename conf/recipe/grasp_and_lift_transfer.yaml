@@ -11,8 +11,11 @@
 # chain (side_lift from side_rim's final weights, which the recipe's init_from takes too);
 # side_upright's probe ranked without the Panda's wrist, which conf/hand_body/panda.yaml has
 # since 7886aa4 (docs/results.md, "Without the level rule, then with a wrist and a rim").
-# Its end, snapshot 64 of side_lift_rim: side cells with the hold off Panda 196, gen3_2f85
-# 146, panda_2f85 189 / 200; side 93.6 % in the paper's world (side_rim: 99.0).
+# Its end, snapshot 64 of side_lift_rim: side cells with the hold off Panda 193, gen3_2f85
+# 153, panda_2f85 190 / 200 on the layout of 001f685 (196 / 146 / 189 before); side 93.6 % in
+# the paper's world (side_rim: 99.0). Continued with a rim in half the episodes (side_mix) or a
+# wrist reaching 0.2 m back (side_forearm), it lost on every robot: not steps here
+# (docs/results.md, "The box's spacing").
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
