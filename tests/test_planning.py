@@ -1,13 +1,12 @@
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
 from conftest import ROOT
 from vdemo.deploy_config import compose_plan_config
-import numpy as np
-
 from vdemo.planning.abstraction import BOX_INNER, BOX_WALL, Grid, Scene, SceneObject, abstract, box_distance, restrict
 from vdemo.planning.domain import DomainError
 from vdemo.planning.planner import NoPlan, Planner, PlanningLimit, Problem
@@ -150,8 +149,8 @@ def test_box_distance_is_to_the_walls_outside():
 
 
 def test_pick_and_place_keeps_the_object_the_papers_spacing_from_the_box():
-    """The paper: 0.15 m from the box, i.e. from its walls (the box is 0.25 m wide, a centre
-    spacing of 0.22 m put objects 0.095 m from the rim: bug fixed)."""
+    """The paper: 0.15 m from the box, i.e. from its walls (bug fixed: a centre spacing of
+    0.22 m, from the first box's half width, put objects as near as 0.062 m to the 0.25 m tray)."""
     grid = Grid(x=(0.425, 0.651), y=(-0.2, 0.2))
     gaps = []
     for seed in range(300):

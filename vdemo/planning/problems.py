@@ -3,10 +3,10 @@
 The one scene sampler of the table (``conf/workspace``), for the planner alone (``plan.py``)
 and for deployment, which builds the same scene in MuJoCo. Pick-and-place: the object and
 the box lie in opposite halves of the table (split at y=0), the object ``box_spacing`` from
-the box's walls at least (the paper's 0.15 m from the box). Clear-and-place: obstacle cylinders on grid cells in a
-checkerboard (no two side by side), never in the two rows farthest from the robot; the
-bottle in those two rows; the box beside the table's left edge. Object names are ordered by
-distance from the robot.
+the box's walls at least (the paper's 0.15 m from the box). Clear-and-place: obstacle
+cylinders on grid cells in a checkerboard (no two side by side), never in the two rows
+farthest from the robot; the bottle in those two rows; the box beside the table's left edge.
+Object names are ordered by distance from the robot.
 """
 
 from __future__ import annotations
