@@ -25,7 +25,7 @@ def timed(cfg, agent, batches: int) -> tuple[float, float, float]:
     """(seconds per batch, of which weight sync, start-up seconds)."""
     fpb = cfg.collector.frames_per_batch
     start = time.perf_counter()
-    collector = make_collector(cfg, agent.actor, frames_per_batch=fpb, total_frames=(batches + 1) * fpb, seed=0)
+    collector = make_collector(cfg, agent.collection_policy, frames_per_batch=fpb, total_frames=(batches + 1) * fpb, seed=0)
     it = iter(collector)
     try:
         next(it)

@@ -297,6 +297,19 @@ def test_resized_box_matches_a_fresh_compile(make_cfg):
     assert not resized.object_is_box() and resized.object_size() == pytest.approx((0.016, 0.05))
 
 
+def test_the_corners_follow_each_resize(make_cfg):
+    from vdemo import geometry as geo
+
+    physics = build_physics(make_cfg())
+    for radius, height, box in [(0.02, 0.1, False), (0.03, 0.06, True), (0.015, 0.14, False)]:
+        physics.set_object(radius, height, 0.3, box=box)
+        physics.set_object_pose([0.05, -0.02, height / 2], geo.axis_angle_quat([0.3, 1, 0], 0.4))
+        physics.forward()
+        pos, quat = physics.object_pose()
+        expected = geo.box_corners(pos, quat, np.array([radius, radius, height / 2]))
+        assert np.allclose(physics.object_corners(), expected, atol=1e-12)
+
+
 def test_box_fraction_draws_boxes_seeded(make_cfg):
     def shapes(*overrides, seed=0):
         dm = make_dm_env(make_cfg(*overrides), seed=seed)

@@ -48,6 +48,26 @@ def test_deterministic_mode_is_mean_and_threshold(agent_and_losses):
     assert torch.allclose(out[MOVE], loc) and torch.equal(out[GRIP], (logit > 0).float())
 
 
+@pytest.mark.parametrize("mode", ["RANDOM", "DETERMINISTIC"])
+def test_the_collectors_policy_writes_the_actors_samples_bit_for_bit(agent_and_losses, mode):
+    from tensordict.nn import InteractionType, set_interaction_type
+
+    agent, _, _ = agent_and_losses
+    obs = torch.randn(8, 53)
+    outs = []
+    for policy in (agent.actor, agent.collection_policy):
+        torch.manual_seed(3)
+        with torch.no_grad(), set_interaction_type(getattr(InteractionType, mode)):
+            outs.append(policy(TensorDict({"observation": obs}, [8])))
+    actor, ours = outs
+    assert set(actor.keys(True, True)) == set(ours.keys(True, True))
+    for key in actor.keys(True, True):
+        assert actor[key].dtype == ours[key].dtype and torch.equal(actor[key], ours[key]), key
+    agent.policy_net.log_std.data.fill_(0.5)  # it holds the actor's own weights
+    assert torch.equal(agent.collection_policy(TensorDict({"observation": obs}, [8]))["params", "move", "scale"],
+                       torch.full((8, 7), 0.5).exp())
+
+
 def test_ppo_objective_is_clipped(agent_and_losses):
     agent, losses, cfg = agent_and_losses
     td = TensorDict({"observation": torch.randn(8, 53)}, [8])

@@ -9,6 +9,7 @@ C >= 0.5 closes. All randomness comes from ``self.random`` (dm_control seeding).
 from __future__ import annotations
 
 import collections
+import math
 
 import numpy as np
 from dm_control.suite import base
@@ -71,9 +72,10 @@ class GripperTask(base.Task):
 
     def before_step(self, action, physics):
         dp, dq, close = process_action(action, self._max_translation, self._max_rotation)
-        self.target_pos = np.clip(self.target_pos + dp, self._region_low, self._region_high)
+        # np.minimum / np.maximum and sqrt(q . q): np.clip's and np.linalg.norm's values, cheaper
+        self.target_pos = np.minimum(np.maximum(self.target_pos + dp, self._region_low), self._region_high)
         q = geo.quat_mul(self.target_quat, dq)
-        self.target_quat = q / np.linalg.norm(q)
+        self.target_quat = q / math.sqrt(q.dot(q))
         physics.set_target(self.target_pos, self.target_quat)
         physics.command_gripper(close or self.cfg.task.hold_grip)
 

@@ -11,6 +11,7 @@ order cannot drift between producer and consumer.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -39,20 +40,28 @@ class Layout:
             start += n
         raise KeyError(f"observation layout {self.name!r} has no field {field!r}")
 
+    @cached_property
+    def _spans(self) -> tuple[tuple[str, int, int, int], ...]:
+        """(name, start, stop, size) of each field: ``pack`` runs every decision."""
+        starts = np.cumsum([0] + [n for _, n in self.fields]).tolist()
+        return tuple((k, a, a + n, n) for (k, n), a in zip(self.fields, starts))
+
+    @cached_property
+    def _name_set(self) -> frozenset:
+        return frozenset(self.names)
+
     def pack(self, values: dict[str, np.ndarray]) -> np.ndarray:
         """One float32 vector from named fields; every field present, each of its size."""
-        if len(values) != len(self.fields) or not all(k in values for k in self.names):
+        if values.keys() != self._name_set:
             missing = set(self.names) - set(values)
             extra = set(values) - set(self.names)
             raise KeyError(f"layout {self.name!r}: missing {sorted(missing)}, unknown {sorted(extra)}")
         out = np.empty(self.size, np.float32)
-        start = 0
-        for k, n in self.fields:
+        for k, start, stop, n in self._spans:
             v = values[k]
             if len(v) != n:  # fields are flat sequences; a 2-D array fails here too
                 raise ValueError(f"layout {self.name!r}: field {k!r} has {len(v)} entries, expected {n}")
-            out[start:start + n] = v
-            start += n
+            out[start:stop] = v
         return out
 
     def unpack(self, obs) -> dict:
@@ -134,6 +143,9 @@ def grasp_type_one_hot(grasp_type: str) -> np.ndarray:
     return np.eye(len(GRASP_TYPES))[GRASP_TYPES.index(grasp_type)]
 
 
+_ONE_HOT = {t: grasp_type_one_hot(t) for t in GRASP_TYPES}  # read every decision; never written
+
+
 def base_centre(corners: np.ndarray) -> np.ndarray:
     """Mean of the object's 4 lowest bounding-box corners: its base on the table."""
     return corners[np.argsort(corners[:, 2])[:4]].mean(axis=0)
@@ -154,7 +166,7 @@ def observation_fields(layout: Layout, *, corners, object_pos, object_quat, obje
                   gripper_angvel=gripper_angvel, grasped=[float(grasped)])
     if layout.name == "grasp":
         fields.update(corners_rel_ee=(corners - ee_pos).reshape(-1), object_pos=object_pos,
-                      grasp_type=grasp_type_one_hot(grasp_type))
+                      grasp_type=_ONE_HOT[grasp_type])
     elif layout.name == "place":
         fields.update(corners=corners.reshape(-1), base_to_zone=base_to_zone(corners, zone), zone_pos=zone)
     elif layout.name == "push":

@@ -64,16 +64,25 @@ class TrainingPhysics(Physics):
         m.body_mass[b] = mass
         m.body_inertia[b] = [ixx, ixx, izz]
         mujoco.mj_setConst(m, self.data.ptr)
+        self._shape = None
+
+    def _object_shape(self) -> tuple:
+        """(is box, radius or half edge, height, corner offsets (8, 3) in the body frame), read
+        from the model once per ``set_object``: the corners are needed every decision."""
+        if getattr(self, "_shape", None) is None:
+            g = self._ids()["obj_geom"]
+            size = self.model.ptr.geom_size[g]
+            box = bool(self.model.ptr.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX)
+            r, h = float(size[0]), float(2 * (size[2] if box else size[1]))
+            self._shape = (box, r, h, geo.CORNER_SIGNS * np.array([r, r, h / 2]))
+        return self._shape
 
     def object_is_box(self) -> bool:
-        return bool(self.model.ptr.geom_type[self._ids()["obj_geom"]] == mujoco.mjtGeom.mjGEOM_BOX)
+        return self._object_shape()[0]
 
     def object_size(self) -> tuple[float, float]:
         """(radius or half edge, height)."""
-        g = self._ids()["obj_geom"]
-        size = self.model.ptr.geom_size[g]
-        half_h = size[2] if self.object_is_box() else size[1]
-        return float(size[0]), float(2 * half_h)
+        return self._object_shape()[1:3]
 
     def object_half_extents(self) -> np.ndarray:
         r, h = self.object_size()
@@ -86,7 +95,7 @@ class TrainingPhysics(Physics):
     def object_corners(self) -> np.ndarray:
         b = self._ids()["obj_body"]
         rot = self.data.ptr.xmat[b].reshape(3, 3)
-        return self.data.ptr.xpos[b] + (geo.CORNER_SIGNS * self.object_half_extents()) @ rot.T
+        return self.data.ptr.xpos[b] + self._object_shape()[3] @ rot.T
 
     def object_axis(self) -> np.ndarray:
         return self.data.ptr.xmat[self._ids()["obj_body"]].reshape(3, 3)[:, 2].copy()

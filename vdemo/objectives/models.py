@@ -9,13 +9,18 @@ normalise demonstrations with other statistics than the networks'.
 The policy is one TorchRL ``ProbabilisticActor`` over a ``CompositeDistribution``: an
 independent Gaussian on the 7 normalised move numbers and a Bernoulli on the grip. Its
 deterministic mode (mean, p > 0.5) is used for evaluation and deployment.
+
+``SamplingPolicy`` is the same policy for the collectors, written by hand: it draws the same
+samples from the same generator and writes the same keys, bit for bit (a test compares them),
+without the ``CompositeDistribution`` and probabilistic-module layers, which on 8 rows cost
+as much as the network (1.1 against 0.7 ms a step on one core).
 """
 
 from __future__ import annotations
 
 import torch
 import torch.distributions as D
-from tensordict.nn import CompositeDistribution, TensorDictModule
+from tensordict.nn import CompositeDistribution, InteractionType, TensorDictModule, TensorDictModuleBase, interaction_type
 from torch import nn
 from torchrl.modules import MLP, ProbabilisticActor, ValueOperator
 
@@ -50,9 +55,11 @@ class RunningNorm(nn.Module):
         return ((x - self.mean) / torch.sqrt(self.var + self.eps)).clamp(-self.clip, self.clip)
 
 
+# Without torch's argument checks (validate_args): they cost more than the sampling, and the
+# networks' outputs are finite by construction (the scale is exp of a clamped log-std).
 class IndependentNormal(D.Independent):
     def __init__(self, loc, scale):
-        super().__init__(D.Normal(loc, scale), 1)
+        super().__init__(D.Normal(loc, scale, validate_args=False), 1, validate_args=False)
 
     @property
     def deterministic_sample(self):
@@ -61,7 +68,7 @@ class IndependentNormal(D.Independent):
 
 class IndependentBernoulli(D.Independent):
     def __init__(self, logits):
-        super().__init__(D.Bernoulli(logits=logits), 1)
+        super().__init__(D.Bernoulli(logits=logits, validate_args=False), 1, validate_args=False)
 
     @property
     def deterministic_sample(self):
@@ -103,6 +110,32 @@ def actor_for(net: nn.Module) -> ProbabilisticActor:
         },
         return_log_prob=True,
     )
+
+
+class SamplingPolicy(TensorDictModuleBase):
+    """``actor_for(net)``'s outputs from ``net`` (its params, actions and their log-probs),
+    sampled as the actor samples under ``InteractionType.RANDOM`` and taken as its mode
+    otherwise. It holds ``net`` itself, so it has the actor's weights."""
+
+    in_keys = ["observation"]
+    out_keys = [("params", "move", "loc"), ("params", "move", "scale"), ("params", "grip", "logits"),
+                MOVE, GRIP, ("action", "move_log_prob"), ("action", "grip_log_prob")]
+
+    def __init__(self, net: nn.Module):
+        super().__init__()
+        self.net = net
+
+    def forward(self, tensordict):
+        loc, scale, logits = self.net(tensordict.get("observation"))
+        move, grip = IndependentNormal(loc, scale), IndependentBernoulli(logits)
+        if interaction_type() in (InteractionType.RANDOM, None):
+            move_action, grip_action = move.sample(), grip.sample()
+        else:
+            move_action, grip_action = move.deterministic_sample, grip.deterministic_sample
+        for key, value in zip(self.out_keys, (loc, scale, logits, move_action, grip_action,
+                                              move.log_prob(move_action), grip.log_prob(grip_action))):
+            tensordict.set(key, value)
+        return tensordict
 
 
 class SampledAction(nn.Module):

@@ -14,6 +14,7 @@ from vdemo import storage
 from vdemo.config import ConfigError
 from vdemo.objectives.models import (
     RunningNorm,
+    SamplingPolicy,
     make_actor,
     make_critic,
     make_discriminator,
@@ -29,6 +30,7 @@ class Agent:
         self.critic = make_critic(self.norm, obs_size, algo.ppo.hidden)
         self.discriminator = make_discriminator(obs_size, algo.gail.hidden)
         self.policy_net = self.actor.module[0].module
+        self.collection_policy = SamplingPolicy(self.policy_net)  # the actor's samples, for the collectors
         # policy and value share one optimiser, as in ML-Agents; BC and GAIL have their own
         self.optim = torch.optim.Adam(
             [*self.policy_params(), *self.value_params()], lr=1e-4, fused=True

@@ -112,7 +112,7 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
             lesson = state["lesson"]
             batches = -(-(total - state["phase_frames"]) // fpb)  # the last batch is whole, as before
             collector = make_collector(
-                cfg, agent.actor, frames_per_batch=fpb, total_frames=batches * fpb,
+                cfg, agent.collection_policy, frames_per_batch=fpb, total_frames=batches * fpb,
                 grasp_states=grasp_states, object_height=lessons[lesson].object_height if lessons else None,
                 seed=collector_seed(cfg.seed, state["update"]))
             try:  # the workers end with the phase, a lesson, a stop or an error
