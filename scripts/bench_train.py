@@ -5,7 +5,8 @@
 Trains the first phase of a stage (collection + PPO + GAIL + BC, as scripts/train.py does)
 into a temporary folder for ``updates`` updates, stops before the run is registered, and
 prints the end-to-end training frames/s, the collection and update rates, the raw MuJoCo
-rate of the same scene on one core, and as its last line the ratio of training frames/s x
+rate of the same scene on one core (the best of 5 short runs before and 5 after the
+training), and as its last line the ratio of training frames/s x
 physics steps per decision to raw steps/s x cores. The first update (start-up) is left out.
 ``profile=N`` also prints the N functions of the training process with the most own time
 (cProfile; with ``collector.workers`` > 1 the workers' stepping is not in it).
@@ -49,7 +50,7 @@ def main(argv: list[str]) -> None:
     logging.getLogger("torchrl").setLevel(logging.WARNING)
     cores = len(os.sched_getaffinity(0))
     per_decision = round(cfg.env.physics.control_timestep / cfg.env.physics.timestep)
-    raw = raw_physics_rate(cfg, 300_000)
+    raw_before = raw_physics_rate(cfg, 60_000, repeats=5)
     profiler = cProfile.Profile() if top else None
     with tempfile.TemporaryDirectory() as run:
         if profiler:
@@ -57,6 +58,8 @@ def main(argv: list[str]) -> None:
         result = train(cfg, run, stop_after=updates)
         if profiler:
             profiler.disable()
+    raw_after = raw_physics_rate(cfg, 60_000, repeats=5)
+    raw = max(raw_before, raw_after)  # the limit: what one core did at its best in this run
     all_rows = result["rows"]
     # a row's frames count within its phase: an update's batch is the step from the row before
     steps = [r["frames"] - (p["frames"] if p["phase_index"] == r["phase_index"] else 0)
@@ -70,7 +73,8 @@ def main(argv: list[str]) -> None:
           f"{torch.get_num_threads()}, update in {update_dtype(cfg.algo.update_dtype)} (algo.update_dtype={cfg.algo.update_dtype})")
     print(f"training: {frames} frames in {seconds:.1f} s over {len(rows)} updates = {fps:,.0f} frames/s "
           f"(collection {_mean(rows, 'collect_fps'):,.0f} frames/s, update {_mean(rows, 'update_fps'):,.0f} frames/s)")
-    print(f"raw MuJoCo physics: {raw:,.0f} steps/s on one core; {per_decision} steps per decision; {cores} cores")
+    print(f"raw MuJoCo physics: {raw:,.0f} steps/s on one core (best of 5 runs before training: {raw_before:,.0f}, "
+          f"after: {raw_after:,.0f}); {per_decision} steps per decision; {cores} cores")
     if profiler:
         out = io.StringIO()
         pstats.Stats(profiler, stream=out).sort_stats("tottime").print_stats(top)

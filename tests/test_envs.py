@@ -447,5 +447,5 @@ def test_spawn_clearance_that_leaves_no_room_is_an_error(make_cfg):
 def test_the_raw_physics_rate_steps_the_training_scene(make_cfg):
     from vdemo.envs.make import raw_physics_rate
 
-    rate = raw_physics_rate(make_cfg(), 2000)
+    rate = raw_physics_rate(make_cfg(), 2000, repeats=3)
     assert np.isfinite(rate) and rate > 1000  # steps/s; the benchmarks' physics limit

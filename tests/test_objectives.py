@@ -107,6 +107,24 @@ def test_gail_discriminator_separates_and_reward_rises(agent_and_losses):
     assert torch.all(torch.diff(-torch.log(1 - d)) > 0)  # the reward rises with D
 
 
+def test_bc_loss_is_torchrls_two_bc_losses_from_one_pass(agent_and_losses):
+    import torch.nn.functional as F
+    from tensordict.nn import TensorDictModule
+    from torchrl.objectives import BCLoss
+
+    _, losses, _ = agent_and_losses
+    expert = TensorDict({"observation": torch.randn(64, 53), "action": {
+        "move": torch.rand(64, 7) * 2 - 1, "grip": torch.randint(0, 2, (64, 1)).float()}}, [64])
+    head = TensorDictModule(losses.bc.head, in_keys=["observation"], out_keys=[MOVE, GRIP])
+    move, grip = BCLoss(head, loss_function="mse"), BCLoss(head, loss_function=F.binary_cross_entropy_with_logits)
+    move.set_keys(action=MOVE)
+    grip.set_keys(action=GRIP)
+    torch.manual_seed(5)  # the move's sample is the first draw in both
+    theirs = move(expert)["loss_bc"] + grip(expert)["loss_bc"]
+    torch.manual_seed(5)
+    assert torch.allclose(losses.bc(expert), theirs, rtol=1e-6)
+
+
 def test_bc_loss_falls_and_moves_the_policy(agent_and_losses):
     agent, losses, _ = agent_and_losses
     expert = TensorDict({"observation": torch.randn(64, 53), "action": {
@@ -117,7 +135,7 @@ def test_bc_loss_falls_and_moves_the_policy(agent_and_losses):
     history = []
     torch.manual_seed(1)
     for _ in range(150):
-        loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
+        loss = losses.bc(expert)
         opt.zero_grad()
         loss.backward()
         opt.step()

@@ -52,15 +52,21 @@ def build_physics(cfg) -> TrainingPhysics:
     return TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))
 
 
-def raw_physics_rate(cfg, steps: int) -> float:
+def raw_physics_rate(cfg, steps: int, repeats: int = 1) -> float:
     """MuJoCo steps/s of the training scene on one core (a C loop, no Python per step): the
-    physics limit that the benchmark scripts measure their rates against."""
+    physics limit that the benchmark scripts measure their rates against. With ``repeats``,
+    the best of that many runs of ``steps`` each: on a shared machine a single run read
+    59-79 k steps/s within minutes."""
     physics = build_physics(cfg)
     m, d = physics.model.ptr, physics.data.ptr
     mujoco.mj_step(m, d, nstep=100)
-    t = time.perf_counter()
-    mujoco.mj_step(m, d, nstep=steps)
-    return steps / (time.perf_counter() - t)
+    best = 0.0
+    for _ in range(repeats):
+        mujoco.mj_resetData(m, d)  # each run steps the same states
+        t = time.perf_counter()
+        mujoco.mj_step(m, d, nstep=steps)
+        best = max(best, steps / (time.perf_counter() - t))
+    return best
 
 
 def make_dm_env(cfg, *, grasp_states=None, seed: int | None = None) -> control.Environment:

@@ -5,21 +5,22 @@
 - ``GAILLoss``: discriminator on observations only (ML-Agents ``use_actions: false``). TorchRL's
   gradient penalty also differentiates with respect to the action, so the discriminator takes
   the action with weight zero (``NormedMLP``): the penalty is then the observation gradient's.
-- ``BCLoss``: MSE between a reparameterised sample of the policy's move and the expert's (as
-  ML-Agents: it also shrinks the spread), and binary cross-entropy on the grip logit; run
-  with its own optimiser (lr = policy lr x strength) for ``bc.epochs`` passes over the
-  demonstrations after each PPO update, as ML-Agents does.
+- ``BehaviourCloning``: MSE between a reparameterised sample of the policy's move and the
+  expert's (as ML-Agents: it also shrinks the spread), and binary cross-entropy on the grip
+  logit; run with its own optimiser (lr = policy lr x strength) for ``bc.epochs`` passes over
+  the demonstrations after each PPO update, as ML-Agents does. By hand because TorchRL's
+  ``BCLoss`` takes one action key: one for the move and one for the grip ran the policy twice
+  on each demo batch, forward and backward, 12 % of an update's arithmetic.
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import torch
 import torch.nn.functional as F
-from tensordict.nn import TensorDictModule
-from torchrl.objectives import BCLoss, ClipPPOLoss, GAILLoss
+from torch import nn
+from torchrl.objectives import ClipPPOLoss, GAILLoss
 from torchrl.objectives.value import GAE
 
 from vdemo.objectives.models import GRIP, MOVE, SampledAction
@@ -32,17 +33,23 @@ class Losses:
     ppo: ClipPPOLoss
     gae: GAE
     gail: GAILLoss
-    bc_move: BCLoss
-    bc_grip: BCLoss
+    bc: BehaviourCloning
+
+
+class BehaviourCloning(nn.Module):
+    """The BC loss of a demo batch (a TensorDict with the observation and the expert's move
+    and grip): the two means TorchRL's ``BCLoss`` computes, from one pass of the policy."""
+
+    def __init__(self, head: SampledAction):
+        super().__init__()
+        self.head = head
+
+    def forward(self, expert) -> torch.Tensor:
+        move, logit = self.head(expert.get("observation"))
+        return F.mse_loss(move, expert.get(MOVE)) + F.binary_cross_entropy_with_logits(logit, expert.get(GRIP))
 
 
 def make_losses(actor, critic, discriminator, algo) -> Losses:
-    with warnings.catch_warnings():  # TorchRL's own annotation check on a buffer that BCLoss registers itself
-        warnings.filterwarnings("ignore", message="The name target_actor_network_params wasn't part of the annotations")
-        return _make_losses(actor, critic, discriminator, algo)
-
-
-def _make_losses(actor, critic, discriminator, algo) -> Losses:
     ppo = ClipPPOLoss(
         actor, critic, clip_epsilon=algo.ppo.clip, entropy_coeff=algo.ppo.entropy,
         critic_coeff=algo.ppo.critic_coeff, loss_critic_type="l2", normalize_advantage=False,
@@ -53,12 +60,7 @@ def _make_losses(actor, critic, discriminator, algo) -> Losses:
     gail.set_keys(expert_observation="observation", expert_action="gail_action",
                   collector_observation="collector_observation", collector_action="collector_action")
     policy_net = actor.module[0].module
-    head = TensorDictModule(SampledAction(policy_net), in_keys=["observation"], out_keys=[MOVE, GRIP])
-    bc_move = BCLoss(head, loss_function="mse")
-    bc_move.set_keys(action=MOVE)
-    bc_grip = BCLoss(head, loss_function=F.binary_cross_entropy_with_logits)
-    bc_grip.set_keys(action=GRIP)
-    return Losses(ppo, gae, gail, bc_move, bc_grip)
+    return Losses(ppo, gae, gail, BehaviourCloning(SampledAction(policy_net)))
 
 
 def gail_action(td) -> torch.Tensor:

@@ -20,7 +20,13 @@ from __future__ import annotations
 
 import torch
 import torch.distributions as D
-from tensordict.nn import CompositeDistribution, InteractionType, TensorDictModule, TensorDictModuleBase, interaction_type
+from tensordict.nn import (
+    CompositeDistribution,
+    InteractionType,
+    TensorDictModule,
+    TensorDictModuleBase,
+    interaction_type,
+)
 from torch import nn
 from torchrl.modules import MLP, ProbabilisticActor, ValueOperator
 
@@ -117,13 +123,12 @@ class SamplingPolicy(TensorDictModuleBase):
     sampled as the actor samples under ``InteractionType.RANDOM`` and taken as its mode
     otherwise. It holds ``net`` itself, so it has the actor's weights."""
 
-    in_keys = ["observation"]
-    out_keys = [("params", "move", "loc"), ("params", "move", "scale"), ("params", "grip", "logits"),
-                MOVE, GRIP, ("action", "move_log_prob"), ("action", "grip_log_prob")]
-
     def __init__(self, net: nn.Module):
         super().__init__()
         self.net = net
+        self.in_keys = ["observation"]
+        self.out_keys = [("params", "move", "loc"), ("params", "move", "scale"), ("params", "grip", "logits"),
+                         MOVE, GRIP, ("action", "move_log_prob"), ("action", "grip_log_prob")]
 
     def forward(self, tensordict):
         loc, scale, logits = self.net(tensordict.get("observation"))

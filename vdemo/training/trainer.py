@@ -265,7 +265,7 @@ def bc_step(agent: Agent, losses, demos, n_demo: int, algo, lr: float, autocast)
     for _ in range(batches):
         expert = demos.sample(algo.bc.minibatch)
         with autocast:
-            loss = losses.bc_move(expert)["loss_bc"] + losses.bc_grip(expert)["loss_bc"]
+            loss = losses.bc(expert)
         agent.bc_optim.zero_grad()
         loss.backward()
         agent.bc_optim.step()
