@@ -48,8 +48,10 @@ def test_deterministic_mode_is_mean_and_threshold(agent_and_losses):
     assert torch.allclose(out[MOVE], loc) and torch.equal(out[GRIP], (logit > 0).float())
 
 
-@pytest.mark.parametrize("mode", ["RANDOM", "DETERMINISTIC"])
+@pytest.mark.parametrize("mode", ["RANDOM", "DETERMINISTIC", None])
 def test_the_collectors_policy_writes_the_actors_samples_bit_for_bit(agent_and_losses, mode):
+    import contextlib
+
     from tensordict.nn import InteractionType, set_interaction_type
 
     agent, _, _ = agent_and_losses
@@ -57,7 +59,8 @@ def test_the_collectors_policy_writes_the_actors_samples_bit_for_bit(agent_and_l
     outs = []
     for policy in (agent.actor, agent.collection_policy):
         torch.manual_seed(3)
-        with torch.no_grad(), set_interaction_type(getattr(InteractionType, mode)):
+        chosen = set_interaction_type(getattr(InteractionType, mode)) if mode else contextlib.nullcontext()
+        with torch.no_grad(), chosen:
             outs.append(policy(TensorDict({"observation": obs}, [8])))
     actor, ours = outs
     assert set(actor.keys(True, True)) == set(ours.keys(True, True))

@@ -13,7 +13,7 @@ deterministic mode (mean, p > 0.5) is used for evaluation and deployment.
 ``SamplingPolicy`` is the same policy for the collectors, written by hand: it draws the same
 samples from the same generator and writes the same keys, bit for bit (a test compares them),
 without the ``CompositeDistribution`` and probabilistic-module layers, which on 8 rows cost
-as much as the network (1.1 against 0.7 ms a step on one core).
+as much as the network (1.1 against 0.7-0.85 ms a step of 8 envs on one core).
 """
 
 from __future__ import annotations
@@ -120,8 +120,9 @@ def actor_for(net: nn.Module) -> ProbabilisticActor:
 
 class SamplingPolicy(TensorDictModuleBase):
     """``actor_for(net)``'s outputs from ``net`` (its params, actions and their log-probs),
-    sampled as the actor samples under ``InteractionType.RANDOM`` and taken as its mode
-    otherwise. It holds ``net`` itself, so it has the actor's weights."""
+    sampled as the actor samples under ``InteractionType.RANDOM`` (the collectors' setting) and
+    taken as its mode otherwise, as the actor's default. It holds ``net`` itself, so it has
+    the actor's weights."""
 
     def __init__(self, net: nn.Module):
         super().__init__()
@@ -133,7 +134,7 @@ class SamplingPolicy(TensorDictModuleBase):
     def forward(self, tensordict):
         loc, scale, logits = self.net(tensordict.get("observation"))
         move, grip = IndependentNormal(loc, scale), IndependentBernoulli(logits)
-        if interaction_type() in (InteractionType.RANDOM, None):
+        if interaction_type() == InteractionType.RANDOM:
             move_action, grip_action = move.sample(), grip.sample()
         else:
             move_action, grip_action = move.deterministic_sample, grip.deterministic_sample
