@@ -16,7 +16,7 @@ import time
 
 from vdemo.cli import run_cli
 from vdemo.config import ConfigError, load_config, validate
-from vdemo.envs.observations import LAYOUTS
+from vdemo.envs.make import task_layout
 from vdemo.training.agent import Agent
 from vdemo.training.collection import connect_ray, make_collector, sync_weights
 
@@ -59,7 +59,7 @@ def main(argv: list[str]) -> None:
     validate(local)
     validate(ray_cfg)
     logging.getLogger("torchrl").setLevel(logging.WARNING)
-    agent = Agent(LAYOUTS[local.task.name].size, local.algo)
+    agent = Agent(task_layout(local).size, local.algo)
     fpb = local.collector.frames_per_batch
     rows = {}
     for name, cfg in (("local", local), ("ray", ray_cfg)):

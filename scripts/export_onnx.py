@@ -5,7 +5,7 @@ import sys
 from omegaconf import OmegaConf
 
 from vdemo.config import repo_path
-from vdemo.envs.observations import LAYOUTS
+from vdemo.envs.make import task_layout
 from vdemo.skills.policy import load_skill_policy
 from vdemo.training.export import export_onnx
 
@@ -14,7 +14,7 @@ def main(argv: list[str]) -> None:
     opts = OmegaConf.from_dotlist(argv)
     skill_dir = repo_path(f"skills/{opts.get('skill', 'grasp_and_lift')}")
     actor, cfg = load_skill_policy(skill_dir)
-    path = export_onnx(actor.module[0].module, LAYOUTS[cfg.task.name].size, opts.get("out", skill_dir / "policy.onnx"))
+    path = export_onnx(actor.module[0].module, task_layout(cfg).size, opts.get("out", skill_dir / "policy.onnx"))
     print(f"wrote {path}")
 
 

@@ -18,6 +18,9 @@ from vdemo.recipe_config import RecipeConfig
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 TASKS = ("grasp", "place", "push")
 GRASP_TYPES = ("top", "side")
+# env keys that say what an observation holds: a policy is run with its own training config's
+OBSERVATION_KEYS = ("velocity", "observe_hand")
+HAND_BODIES = "conf/hand_body"  # <name>.yaml: a deployed hand's body, one value per Embodiment field
 UPDATE_DTYPES = ("auto", "float32", "bfloat16")
 VELOCITIES = ("instantaneous", "decision_mean")  # vdemo/envs/velocity.py
 
@@ -145,6 +148,10 @@ class EnvConfig:
     # decision's displacement over its duration, the same on the training gripper and an arm.
     # A skill's own value is read from its training config at deployment.
     velocity: str = "instantaneous"
+    # The observation ends with the hand's descriptor (vdemo/envs/observations.py, HAND): the
+    # episode's drawn body in the training world, the robot's ``hand_body`` at deployment. A
+    # skill's own value is read from its training config, as ``velocity``.
+    observe_hand: bool = False
 
 
 @dataclass

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from vdemo.config import ConfigError
+from vdemo.config import HAND_BODIES, ConfigError, repo_path
 
 ACTUATION_KINDS = ("position", "torque")
 
@@ -93,6 +93,9 @@ class RobotConfig:
     # MuJoCo filters a body's contacts with its parent only when the parent moves; an arm whose
     # fixed base mesh overlaps its first link (Menagerie's Gen3) needs the pair excluded
     exclude_base_contacts: bool = False
+    # conf/hand_body/<name>.yaml: this robot's hand as the training gripper's numbers, the
+    # descriptor that a skill observing the hand (env.observe_hand) sees; geometry, no tuning
+    hand_body: str | None = None
 
 
 def register_robot_config() -> None:
@@ -135,6 +138,10 @@ def validate_robot(rcfg: DictConfig, key: str = "robot") -> None:
                                   f"joint ({len(rcfg.arm_joints)}) to be servoed")
     if rcfg.gripper_model is not None:
         _vec(rcfg, "mount.quat", 4, key, nonzero=True)
+    if rcfg.hand_body is not None and not repo_path(f"{HAND_BODIES}/{rcfg.hand_body}.yaml").is_file():
+        known = sorted(p.stem for p in repo_path(HAND_BODIES).glob("*.yaml"))
+        raise ConfigError(f"{k('hand_body')}={rcfg.hand_body!r}: no file {HAND_BODIES}/{rcfg.hand_body}.yaml; "
+                          f"known: {', '.join(known)}")
     pc = rcfg.pad_contact
     if pc.condim is not None and pc.condim not in (1, 3, 4, 6):
         raise ConfigError(f"{k('pad_contact.condim')}={pc.condim}: MuJoCo takes 1, 3, 4 or 6")

@@ -25,3 +25,4 @@ arm_actuators: [actuator1, actuator2, actuator3, actuator4, actuator5, actuator6
 home_key: home
 max_joint_velocity: 1.5       # rad/s, mink velocity limit per arm joint
 gravity_compensation: true    # the arm controller cancels gravity (Franka does)
+hand_body: panda             # conf/hand_body/panda.yaml: what a skill observing the hand sees

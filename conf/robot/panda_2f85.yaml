@@ -33,3 +33,4 @@ pad_contact: {condim: 4, torsional_friction: 0.007}
 joint_couplings:
   - {joint: right_spring_link_joint, to: right_driver_joint}
   - {joint: left_spring_link_joint, to: left_driver_joint}
+hand_body: robotiq_2f85      # conf/hand_body/robotiq_2f85.yaml: what a skill observing the hand sees

@@ -31,7 +31,7 @@ from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import RandomSampler
 
 from vdemo import storage
-from vdemo.envs.observations import GRIP, MOVE, Layout
+from vdemo.envs.observations import GRIP, HAND, MOVE, Layout
 
 FORMAT_VERSION = 1
 INFO, EPISODE = "info.json", "episode.json"
@@ -188,9 +188,11 @@ class DemoDataset:
 
 def check_layout(stored: dict, layout: Layout, where) -> None:
     if stored != layout.to_dict():
+        hand = [list(HAND)] in [f[-1:] for f in (stored.get("fields") or [[]], layout.to_dict()["fields"])]
         raise DatasetError(
             f"{where}: observation layout {stored.get('name')} {stored.get('fields')} does not match "
             f"the env's {layout.name} {layout.to_dict()['fields']}"
+            + ("; record the demos with the env's env.observe_hand" if hand else "")
         )
 
 

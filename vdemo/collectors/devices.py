@@ -35,7 +35,7 @@ class VelocityOperator(Operator):
         """The controller starts on the target, closed if the episode starts with the object
         held (place) or the task has no grasp (push), so nothing drops before the person acts."""
         target_pose = np.asarray(target_pose, np.float64)
-        f = self.layout.unpack(np.asarray(observation))
+        f = self.layout.unpack_scene(np.asarray(observation))
         held = "grasped" not in f or bool(f["grasped"][0] > 0.5)
         self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), held)
 
@@ -49,7 +49,7 @@ class VelocityOperator(Operator):
 
     def __call__(self, observation, target_pose) -> ControllerState:
         move, turn_world, turn_local = self.velocity()
-        ee = np.asarray(self.layout.unpack(np.asarray(observation))["ee_pos"], np.float64)
+        ee = np.asarray(self.layout.unpack_scene(np.asarray(observation))["ee_pos"], np.float64)
         pos = self.ctrl.pos + self.max_translation * move
         self.ctrl.pos = np.clip(pos, ee - self.lead, ee + self.lead)
         q = self.ctrl.quat

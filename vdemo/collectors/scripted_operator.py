@@ -147,7 +147,7 @@ class ScriptedOperator(Operator):
 
     # ---- Operator API ----------------------------------------------------------------
     def reset(self, observation, target_pose) -> None:
-        f = self.layout.unpack(np.asarray(observation, np.float64))
+        f = self.layout.unpack_scene(np.asarray(observation, np.float64))
         target_pose = np.asarray(target_pose, np.float64)
         self.ctrl = ControllerState(target_pose[:3].copy(), target_pose[3:7].copy(), self.task != "grasp")
         plans = {"grasp": lambda: self._grasp_plan(f), "place": lambda: self._place_plan(f, target_pose[3:7]),
@@ -158,7 +158,7 @@ class ScriptedOperator(Operator):
         self.push_u = self.push_centre = self.push_start = None
 
     def __call__(self, observation, target_pose) -> ControllerState:
-        f = self.layout.unpack(np.asarray(observation, np.float64))
+        f = self.layout.unpack_scene(np.asarray(observation, np.float64))
         wp = self.plan[self.index]
         if self.task == "push" and wp.terminal:
             wp = self._push_contact(f, wp)

@@ -15,7 +15,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.envs.base_task import process_action
-from vdemo.envs.observations import LAYOUTS, observation_fields
+from vdemo.envs.observations import layout_for, observation_fields
 from vdemo.envs.velocity import DecisionVelocity
 
 # a grasp whose centring cannot finish (an arm at its limits) closes as the policy asked
@@ -48,9 +48,10 @@ class SkillAdapter:
     def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
                  zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
                  control_timestep: float, descend_min_tilt_deg: float = 0.0, close_centring: float = 0.0,
-                 hold_when_grasped: bool = False, velocity: str = "instantaneous"):
+                 hold_when_grasped: bool = False, velocity: str = "instantaneous", hand=None):
         self.robot, self.model, self.data = robot, model, data
-        self.layout = LAYOUTS[layout]
+        self.layout = layout_for(layout, hand is not None)
+        self.hand = hand  # the skill's hand descriptor of this robot, when it observes one
         self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj)
         self.geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == self.body and model.geom_contype[g])
         self.half = np.asarray(half_extents, float)
@@ -97,7 +98,7 @@ class SkillAdapter:
         return self.layout.pack(observation_fields(
             self.layout, corners=geo.box_corners(pos, quat, self.half), object_pos=pos, object_quat=quat,
             object_linvel=lin, object_angvel=ang, ee_pos=ee, gripper_quat=gquat, gripper_linvel=hlin,
-            gripper_angvel=hang, grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone))
+            gripper_angvel=hang, grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone, hand=self.hand))
 
     def tilt_deg(self) -> float:
         """Angle of the fingers' pointing direction from straight down."""

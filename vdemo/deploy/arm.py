@@ -18,6 +18,7 @@ import numpy as np
 
 from vdemo import geometry as geo
 from vdemo.deploy.table_clearance import add_table_plane, table_limit
+from vdemo.envs.embodiment import load_hand_body
 
 EE_SITE = "vdemo_ee"
 POSTURE_COST = 1e-2  # the IK's pull toward its posture, against the end-effector task's 1.0
@@ -225,6 +226,8 @@ class Robot:
         self._q_from = None  # the servo targets before the last IK solve
         self._R_body_train = body_train_rotation(rcfg)
         self.hand_half_extents, self.tip_reach = hand_extents(rcfg, self.ik_model)
+        # what a skill that observes the hand sees (env.observe_hand); None: no such skill runs
+        self.hand_body = load_hand_body(rcfg.hand_body, "robot.hand_body") if rcfg.hand_body is not None else None
 
     def _id(self, kind, name, field, table=None):
         i = mujoco.mj_name2id(self.model, kind, name)

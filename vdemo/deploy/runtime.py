@@ -16,10 +16,12 @@ import mujoco
 import numpy as np
 
 from vdemo import geometry as geo
+from vdemo.config import ConfigError
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import POSTURE_COST
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw
 from vdemo.deploy.tabletop import box_floor_height
+from vdemo.envs.embodiment import hand_descriptor
 from vdemo.envs.observations import UP, base_centre, lifted, set_down, within_zone
 from vdemo.planning.abstraction import (
     BOX,
@@ -77,6 +79,7 @@ class Runtime:
         self.held: str | None = None
         self.on_step = on_step
         self.locations: dict = {}
+        self._check_hand()
 
     # ---- sensing ---------------------------------------------------------------------
     def object_xyz(self, name: str) -> np.ndarray:
@@ -256,6 +259,23 @@ class Runtime:
         period and success thresholds are the runtime's for that skill."""
         return self.repository.skills[op].training_config()
 
+    def _observes(self, trained) -> dict:
+        """What a skill's observation means, from its training config: its velocities, and with
+        ``env.observe_hand`` this robot's hand descriptor (``robot.hand_body``)."""
+        hand = hand_descriptor(self.robot.hand_body) if trained.env.observe_hand else None
+        return {"velocity": trained.env.velocity, "hand": hand}
+
+    def _check_hand(self) -> None:
+        """A robot without ``hand_body`` cannot run a skill that observes the hand: said at the
+        start, not at that skill's first decision."""
+        if self.repository is None or self.robot is None:
+            return
+        observing = [name for name, skill in self.repository.skills.items()
+                     if skill.kind == "learned" and name in self.policies and skill.training_config().env.observe_hand]
+        if observing and self.robot.hand_body is None:
+            raise ConfigError(f"robot.hand_body: robot {self.robot.cfg.name} names no hand body (conf/hand_body/), "
+                              f"and skill {observing[0]} observes the hand (env.observe_hand)")
+
     @property
     def control_timestep(self) -> float:
         """The decision period of the learned skills (they must agree); the runtime's own
@@ -365,7 +385,7 @@ class Runtime:
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity,
+                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained),
                                descend_min_tilt_deg=self._side_band_deg(trained) if mode != "top" else 0.0,
                                close_centring=self.cfg.pick.top_close_centring if mode == "top" else 0.0,
                                hold_when_grasped=mode == "top" and self.cfg.pick.top_pick_holds_grip)
@@ -479,7 +499,7 @@ class Runtime:
                                zone_world=zone, frame=self._frame(zone[:2]),
                                max_translation=slow * trained.env.action.max_translation,
                                max_rotation_deg=slow * trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity)
+                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
 
@@ -526,7 +546,7 @@ class Runtime:
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="push", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=frame, max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, velocity=trained.env.velocity)
+                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
         count = [0]
 
         def done(a):

@@ -17,8 +17,8 @@ from dm_env import specs
 from omegaconf import OmegaConf
 
 from vdemo import geometry as geo
-from vdemo.envs.embodiment import apply_embodiment, read_embodiment, sample_embodiment
-from vdemo.envs.observations import UP, Layout
+from vdemo.envs.embodiment import apply_embodiment, hand_descriptor, read_embodiment, sample_embodiment
+from vdemo.envs.observations import UP, Layout, layout_for
 from vdemo.envs.velocity import DecisionVelocity
 
 ACTION_SIZE = 8  # dP (3), dq (4), C (1)
@@ -37,10 +37,12 @@ def process_action(action: np.ndarray, max_translation: float, max_rotation: flo
 
 
 class GripperTask(base.Task):
-    layout: Layout
+    layout: Layout  # the class's: without the hand; an instance's follows env.observe_hand
 
     def __init__(self, cfg, random=None):
         super().__init__(random=random)
+        self.layout = layout_for(type(self).layout.name, bool(cfg.env.observe_hand))
+        self.hand = None  # the descriptor this episode observes (with env.observe_hand)
         # plain dataclasses: OmegaConf attribute access costs ~10 us, too slow per step
         self.cfg = OmegaConf.to_object(cfg) if OmegaConf.is_config(cfg) else cfg
         w = cfg.env.world
@@ -97,15 +99,18 @@ class GripperTask(base.Task):
         A ``training_fraction`` share of episodes gets the training gripper's own body back, so
         a fine-tune keeps seeing the body its skill was trained on."""
         e = self.cfg.env.embodiment
+        if self._own_embodiment is None and (e.enabled or self.cfg.env.observe_hand):
+            self._own_embodiment = read_embodiment(physics)  # before the first draw changes the model
         if not e.enabled:
+            self.hand = hand_descriptor(self._own_embodiment) if self.cfg.env.observe_hand else None
             return
-        if self._own_embodiment is None:  # read before the first draw changes the model
-            self._own_embodiment = read_embodiment(physics)
         if e.training_fraction > 0 and self.random.uniform() < e.training_fraction:
             self.embodiment = self._own_embodiment
         else:
             self.embodiment = sample_embodiment(self.random, self.cfg)
         apply_embodiment(physics, self.embodiment)
+        if self.cfg.env.observe_hand:
+            self.hand = hand_descriptor(self.embodiment)
 
     def start_episode(self, physics, ee_pos, quat, opening: float) -> None:
         self.success, self.failure = False, ""
@@ -165,7 +170,7 @@ class GripperTask(base.Task):
             (lin, ang), (glin, gang) = self._velocity(float(physics.data.time), ((pos, quat), (ee, gquat)))
         return dict(corners=physics.object_corners(), object_pos=pos, object_quat=quat, object_linvel=lin,
                     object_angvel=ang, ee_pos=ee, gripper_quat=gquat,
-                    gripper_linvel=glin, gripper_angvel=gang, grasped=grasped)
+                    gripper_linvel=glin, gripper_angvel=gang, grasped=grasped, hand=self.hand)
 
     def observation_fields(self, physics) -> dict:
         raise NotImplementedError

@@ -23,10 +23,10 @@ import mujoco
 import numpy as np
 from omegaconf import OmegaConf
 
-from vdemo.config import ConfigError, repo_path
+from vdemo.config import HAND_BODIES, ConfigError, repo_path
+from vdemo.envs.observations import HAND_DESCRIPTOR
 from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE
 
-HAND_BODIES = "conf/hand_body"  # <name>.yaml: a deployed hand's body, one value per Embodiment field
 WRIST = ("wrist_radius", "wrist_length")
 
 
@@ -51,6 +51,24 @@ class Embodiment:
         return self.pad_half_length + self.depth_margin
 
 
+def hand_descriptor(e: Embodiment) -> np.ndarray:
+    """The observation's ``hand`` field (``observations.HAND_DESCRIPTOR``, in its order)."""
+    return np.array([getattr(e, name) for name in HAND_DESCRIPTOR], np.float64)
+
+
+def hand_statistics(cfg, own: Embodiment, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and variance of the descriptor over the episodes of ``cfg``'s world (``own``: the
+    training gripper's body, every episode's when the draw is off), from ``n`` draws of its
+    own sampler: the normaliser's start for columns that weights trained without them gain."""
+    e = cfg.env.embodiment
+    if not e.enabled:
+        return hand_descriptor(own), np.zeros(len(HAND_DESCRIPTOR))
+    random = np.random.RandomState(0)
+    rows = [hand_descriptor(own if random.uniform() < e.training_fraction else sample_embodiment(random, cfg))
+            for _ in range(n)]
+    return np.mean(rows, axis=0), np.var(rows, axis=0)
+
+
 def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     """One draw from ``env.embodiment``'s ranges (uniform, in field order; the contact model
     by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
@@ -63,15 +81,17 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     return Embodiment(**drawn, point_pads=point)
 
 
-def load_hand_body(name: str) -> Embodiment:
+def load_hand_body(name: str, option: str = "hand") -> Embodiment:
     """The training gripper's body set to a deployed hand's (``conf/hand_body/<name>.yaml``, or
-    a path to such a file): for evaluations in the training world that hold the body fixed."""
+    a path to such a file): for evaluations in the training world that hold the body fixed, and
+    the descriptor a skill that observes the hand sees on a robot (``option``: the key named in
+    errors)."""
     path = repo_path(f"{HAND_BODIES}/{name}.yaml")
     if not path.is_file():
         path = repo_path(name)
     if not path.is_file():
         known = sorted(p.stem for p in repo_path(HAND_BODIES).glob("*.yaml"))
-        raise ConfigError(f"hand={name}: no file {HAND_BODIES}/{name}.yaml or {name}; known: {', '.join(known)}")
+        raise ConfigError(f"{option}={name}: no file {HAND_BODIES}/{name}.yaml or {name}; known: {', '.join(known)}")
     values = OmegaConf.to_container(OmegaConf.load(path))
     names = [f.name for f in fields(Embodiment)]
     if not isinstance(values, dict) or set(values) != set(names):

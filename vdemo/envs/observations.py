@@ -70,6 +70,13 @@ class Layout:
             raise ValueError(f"layout {self.name!r} expects {self.size} numbers, got {obs.shape[-1]}")
         return {k: obs[..., self.slice(k)] for k in self.names}
 
+    def unpack_scene(self, obs) -> dict:
+        """``unpack`` of an observation of this layout, or of it with the hand's descriptor
+        after it (``layout_for``): what the operators read, who act alike for any hand."""
+        if obs.shape[-1] == self.size + HAND[1] and HAND not in self.fields:
+            obs = obs[..., :self.size]
+        return self.unpack(obs)
+
     def to_dict(self) -> dict:
         return {"name": self.name, "fields": [[k, n] for k, n in self.fields]}
 
@@ -127,6 +134,20 @@ PUSH_LAYOUT = Layout(
 
 LAYOUTS = {"grasp": GRASP_LAYOUT, "place": PLACE_LAYOUT, "push": PUSH_LAYOUT}
 
+# With ``env.observe_hand``, every layout ends with the hand's descriptor: the gripper's body
+# as numbers (metres), drawn each episode in the randomised training world and read from the
+# robot's hand body at deployment, so that one policy can act for hands of other sizes.
+HAND_DESCRIPTOR = ("pad_half_width", "pad_half_length", "usable_depth", "palm_half_x", "palm_half_y",
+                   "wrist_radius", "wrist_length")
+HAND = ("hand", len(HAND_DESCRIPTOR))
+
+
+def layout_for(name: str, observe_hand: bool) -> Layout:
+    """The layout ``name`` (LAYOUTS), with the hand's descriptor last when ``observe_hand``:
+    weights trained without it widen to it by zero columns (``training.agent``)."""
+    base = LAYOUTS[name]
+    return Layout(name, base.fields + (HAND,)) if observe_hand else base
+
 # The action both worlds take: dP (3) + dq (4) as one continuous "move", and the grip C. The
 # policy writes them under these TensorDict keys; the env action is their concatenation.
 ACTION_LAYOUT = Layout("action", (("move", 7), ("grip", 1)))
@@ -158,9 +179,10 @@ def base_to_zone(corners: np.ndarray, zone: np.ndarray) -> np.ndarray:
 
 
 def observation_fields(layout: Layout, *, corners, object_pos, object_quat, object_linvel, object_angvel, ee_pos,
-                       gripper_quat, gripper_linvel, gripper_angvel, grasped: bool, grasp_type=None, zone=None) -> dict:
+                       gripper_quat, gripper_linvel, gripper_angvel, grasped: bool, grasp_type=None, zone=None,
+                       hand=None) -> dict:
     """Every field of ``layout`` from one world's scene quantities (all in that world's frame;
-    quaternions as read, made canonical here)."""
+    quaternions as read, made canonical here); ``hand``: the descriptor, for a layout with one."""
     fields = dict(object_quat=geo.canonical(object_quat), object_linvel=object_linvel, object_angvel=object_angvel,
                   ee_pos=ee_pos, gripper_quat=geo.canonical(gripper_quat), gripper_linvel=gripper_linvel,
                   gripper_angvel=gripper_angvel, grasped=[float(grasped)])
@@ -175,6 +197,10 @@ def observation_fields(layout: Layout, *, corners, object_pos, object_quat, obje
         del fields["grasped"]
     else:
         raise KeyError(f"no observation fields for layout {layout.name!r}")
+    if HAND in layout.fields:
+        if hand is None:
+            raise ValueError(f"layout {layout.name!r} observes the hand: give its descriptor ({', '.join(HAND_DESCRIPTOR)})")
+        fields["hand"] = hand
     return fields
 
 

@@ -12,7 +12,7 @@ from tensordict import TensorDict
 from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo import storage
-from vdemo.config import GRASP_TYPES, config_from_dict
+from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, config_from_dict
 from vdemo.envs.observations import GRIP, MOVE
 from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
@@ -40,11 +40,12 @@ def _same_observation(cfg, sub_config: Path, skill_dir: Path, grasp_type: str) -
     """Every grasp type's weights observe as the skill's config says (one adapter serves them)."""
     if not sub_config.is_file():
         return
-    own = config_from_dict(yaml.safe_load(sub_config.read_text())).env.velocity
-    if own != cfg.env.velocity:
-        raise ValueError(f"{skill_dir / SPEC}: the {grasp_type} weights were trained with env.velocity={own} "
-                         f"({sub_config}), the skill's config says {cfg.env.velocity}; package them from runs "
-                         "that observe the same velocities")
+    own = config_from_dict(yaml.safe_load(sub_config.read_text())).env
+    for key in OBSERVATION_KEYS:
+        if getattr(own, key) != getattr(cfg.env, key):
+            raise ValueError(f"{skill_dir / SPEC}: the {grasp_type} weights were trained with env.{key}={getattr(own, key)} "
+                             f"({sub_config}), the skill's config says {getattr(cfg.env, key)}; package them from runs "
+                             "that observe the same way")
 
 
 def load_skill_policy(skill_dir: Path):

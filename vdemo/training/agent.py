@@ -12,6 +12,7 @@ import torch
 
 from vdemo import storage
 from vdemo.config import ConfigError
+from vdemo.envs.observations import HAND
 from vdemo.objectives.models import (
     RunningNorm,
     SamplingPolicy,
@@ -72,18 +73,44 @@ class Agent:
             self.disc_optim.load_state_dict(state["disc_optim"])
 
 
-def load_skill_weights(agent: Agent, folder: Path) -> None:
+def load_skill_weights(agent: Agent, folder: Path, hand_stats=None) -> None:
     """Start ``agent`` from a packaged skill's policy and normaliser (``policy.pt``,
     ``normalizer.pt``): the critic and discriminator stay new, so a fine-tune begins with a
-    phase that trains the critic alone (``actor: false``)."""
+    phase that trains the critic alone (``actor: false``). ``hand_stats``: see ``start_policy``."""
     folder = Path(folder)
     saved = storage.load_torch(folder / ARTIFACTS["policy"], f"init_from {folder}: policy")
     hidden = [layer.out_features for layer in agent.policy_net.modules() if isinstance(layer, torch.nn.Linear)][:-1]
-    if saved.get("obs_size") != agent.obs_size or list(saved.get("hidden", [])) != hidden:
-        raise ConfigError(f"init_from={folder}: weights for {saved.get('obs_size')} observation numbers and hidden "
-                         f"{saved.get('hidden')}; this run has {agent.obs_size} and algo.ppo.hidden={hidden}")
-    agent.policy_net.load_state_dict(saved["policy"])
-    agent.norm.load_state_dict(storage.load_torch(folder / ARTIFACTS["normalizer"], f"init_from {folder}: normalizer"))
+    if list(saved.get("hidden", [])) != hidden:
+        raise ConfigError(f"init_from={folder}: weights with hidden {saved.get('hidden')}; this run has "
+                          f"algo.ppo.hidden={hidden}")
+    norm = storage.load_torch(folder / ARTIFACTS["normalizer"], f"init_from {folder}: normalizer")
+    start_policy(agent, saved.get("obs_size"), saved["policy"], norm, f"init_from={folder}", hand_stats)
+
+
+def start_policy(agent: Agent, obs_size, policy: dict, norm: dict, source: str, hand_stats=None) -> None:
+    """The policy and normaliser from trained weights. Weights for ``HAND[1]`` fewer numbers
+    start a run that observes the hand (``env.observe_hand``): the first layer gains zero
+    columns, so the policy acts as before until it learns to use them, and the normaliser
+    takes ``hand_stats`` (mean, variance) for them, the descriptor's over the run's world."""
+    if obs_size != agent.obs_size:
+        if hand_stats is None or obs_size + HAND[1] != agent.obs_size:
+            raise ConfigError(f"{source}: weights for {obs_size} observation numbers; this run has {agent.obs_size}"
+                              + ("" if hand_stats is None else
+                                 f" (a run with env.observe_hand widens weights for {agent.obs_size - HAND[1]})"))
+        policy, norm = _widened(agent, policy, norm, hand_stats)
+    agent.policy_net.load_state_dict(policy)
+    agent.norm.load_state_dict(norm)
+
+
+def _widened(agent: Agent, policy: dict, norm: dict, hand_stats) -> tuple[dict, dict]:
+    first = next(name for name, m in agent.policy_net.named_modules() if isinstance(m, torch.nn.Linear))
+    policy = dict(policy)
+    w = policy[f"{first}.weight"]
+    policy[f"{first}.weight"] = torch.cat([w, w.new_zeros(w.shape[0], HAND[1])], dim=1)
+    mean, var = (torch.as_tensor(v, dtype=norm["mean"].dtype) for v in hand_stats)
+    norm = {**norm, "mean": torch.cat([norm["mean"], mean]), "var": torch.cat([norm["var"], var])}
+    policy.update({f"norm.{k}": v for k, v in norm.items()})
+    return policy, norm
 
 
 def set_lr(optim: torch.optim.Optimizer, lr: float) -> None:

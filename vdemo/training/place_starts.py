@@ -6,7 +6,7 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-from vdemo.config import ConfigError, load_config, repo_path
+from vdemo.config import OBSERVATION_KEYS, ConfigError, load_config, repo_path
 from vdemo.envs.grasp_states import (
     load_grasp_states,
     record_grasp_state,
@@ -19,10 +19,11 @@ from vdemo.training.policy import deterministic_episode, load_policy, policy_env
 def collect_policy_grasp_states(policy, grasp_cfg, n: int, seed: int = 0, max_episodes: int | None = None,
                                 trained=None):
     """Successful grasps of ``policy`` in ``grasp_cfg``'s world; ``trained`` (the policy's own
-    training config) sets what the observation's velocities mean (``env.velocity``)."""
-    if trained is not None and grasp_cfg.env.velocity != trained.env.velocity:
+    training config) sets what the observation holds (``config.OBSERVATION_KEYS``)."""
+    if trained is not None and any(getattr(grasp_cfg.env, k) != getattr(trained.env, k) for k in OBSERVATION_KEYS):
         grasp_cfg = copy.deepcopy(grasp_cfg)
-        grasp_cfg.env.velocity = trained.env.velocity
+        for key in OBSERVATION_KEYS:
+            setattr(grasp_cfg.env, key, getattr(trained.env, key))
     env = policy_env(grasp_cfg)
     records, episodes = [], 0
     limit = max_episodes or 4 * n

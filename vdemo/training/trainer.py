@@ -23,13 +23,14 @@ from tqdm import tqdm
 from vdemo import storage
 from vdemo.collectors.demos import DemoDataset, demo_buffer
 from vdemo.config import repo_path, stage_plan
-from vdemo.envs.make import TASKS
+from vdemo.envs.embodiment import hand_statistics, read_embodiment
+from vdemo.envs.make import build_physics, task_layout
 from vdemo.objectives.action_scaling import env_to_policy, move_affine
 from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
 from vdemo.objectives.models import MOVE
 from vdemo.training import checkpoint as ckpt
 from vdemo.training import run_folder
-from vdemo.training.agent import Agent, load_skill_weights, set_lr
+from vdemo.training.agent import Agent, load_skill_weights, set_lr, start_policy
 from vdemo.training.collection import collector_seed, make_collector, sync_weights
 from vdemo.training.place_starts import grasp_states_for_place
 from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
@@ -61,10 +62,16 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
         return _train(cfg, run_dir, phases, init_from, saved, grasp_states, stop_after, register)
 
 
+def hand_stats(cfg):
+    """The hand descriptor's mean and variance over ``cfg``'s world (its own gripper read from
+    the model it builds)."""
+    return hand_statistics(cfg, read_embodiment(build_physics(cfg)))
+
+
 def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_after, register) -> dict:
     torch.manual_seed(cfg.seed)
     c, algo = cfg.collector, cfg.algo
-    layout = TASKS[cfg.task.name].layout  # the envs themselves live in the collector
+    layout = task_layout(cfg)  # the envs themselves live in the collector
     demos, n_demo = load_demos(cfg, layout)
     agent = Agent(layout.size, algo)
     losses = make_losses(agent.actor, agent.critic, agent.discriminator, algo)
@@ -92,10 +99,15 @@ def _train(cfg, run_dir: Path, phases, init_from, saved, grasp_states, stop_afte
         print(f"resumed at phase {state['phase']} update {state['update']} ({state['phase_frames']} frames into it)")
     elif init_from is not None:
         source = ckpt.resolve(init_from)
+        stats = hand_stats(cfg) if cfg.env.observe_hand else None
         if source.is_dir():  # a packaged skill's weights: policy and normaliser, a new critic
-            load_skill_weights(agent, source)
+            load_skill_weights(agent, source, stats)
         else:
-            agent.load_state_dict(ckpt.load(source)["agent"], optimizers=True)
+            weights = ckpt.load(source)["agent"]
+            if weights["obs_size"] == agent.obs_size:
+                agent.load_state_dict(weights, optimizers=True)
+            else:  # weights that did not observe the hand: their policy widened, a new critic
+                start_policy(agent, weights["obs_size"], weights["policy"], weights["norm"], f"init_from={source}", stats)
         print(f"initialised from {source}")
 
     # wall time counts on from the last logged update after a resume
