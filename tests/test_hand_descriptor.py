@@ -190,3 +190,22 @@ def test_a_robot_without_a_hand_body_is_refused_at_the_start(tmp_path):
     arm.hand_body = load_hand_body("panda")
     rt = Runtime(dcfg, arm, None, None, None, {}, (0.0, 0.0), {"pickUp": object()}, repository=repo)
     assert np.array_equal(rt._observes(rt.trained("pickUp"))["hand"], hand_descriptor(arm.hand_body))
+
+
+def test_a_skill_whose_weights_and_config_disagree_on_the_hand_is_refused(tmp_path):
+    import shutil
+
+    import yaml
+
+    from vdemo.skills.policy import load_skill_policy
+    from vdemo.storage import StorageError
+
+    skill = tmp_path / "grasp_and_lift"
+    shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
+    for config in (skill / "config.yaml", skill / "top" / "config.yaml"):
+        cfg = yaml.safe_load(config.read_text())
+        cfg["env"]["observe_hand"] = True
+        config.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(StorageError, match=f"weights for {GRASP_LAYOUT.size} observation numbers, and its config's "
+                                           f"observation has {GRASP_LAYOUT.size + HAND[1]}"):
+        load_skill_policy(skill)

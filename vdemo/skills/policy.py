@@ -13,17 +13,21 @@ from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, config_from_dict
-from vdemo.envs.observations import GRIP, MOVE
+from vdemo.envs.observations import GRIP, MOVE, layout_for
 from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
 from vdemo.objectives.routing import GraspTypeRouter
 from vdemo.skills.repository import SPEC, artifact_path
 
 
-def _load_net(skill_dir: Path, folder: Path, artifacts: dict):
+def _load_net(skill_dir: Path, folder: Path, artifacts: dict, obs_size: int):
     src = str(skill_dir / SPEC)
     files = {k: artifact_path(folder, artifacts.get(k), src, f"implementation.artifacts.{k}") for k in ("policy", "normalizer")}
     saved = storage.load_torch(files["policy"], f"skill {skill_dir.name}: policy")
+    if isinstance(saved, dict) and saved.get("obs_size") != obs_size:
+        raise storage.StorageError(f"skill {skill_dir.name}: {files['policy']} holds weights for {saved.get('obs_size')} "
+                                   f"observation numbers, and its config's observation has {obs_size} "
+                                   "(env.observe_hand adds the hand's)")
     norm_state = storage.load_torch(files["normalizer"], f"skill {skill_dir.name}: normalizer")
     try:
         norm = RunningNorm(saved["obs_size"])
@@ -62,8 +66,9 @@ def load_skill_policy(skill_dir: Path):
     cfg = config_from_dict(yaml.safe_load(artifact_path(skill_dir, artifacts.get("config"), src,
                                                         "implementation.artifacts.config").read_text()))
     routes = impl.get("by_grasp_type") or {}
+    size = layout_for(cfg.task.name, bool(cfg.env.observe_hand)).size  # a task's layout has its name
     if not routes:
-        actor = actor_for(_load_net(skill_dir, skill_dir, artifacts))
+        actor = actor_for(_load_net(skill_dir, skill_dir, artifacts, size))
     else:
         if not isinstance(routes, dict) or set(routes) - set(GRASP_TYPES):
             raise ValueError(f"{skill_dir / SPEC}: by_grasp_type must map grasp types {GRASP_TYPES} to folders, got {routes!r}")
@@ -72,8 +77,8 @@ def load_skill_policy(skill_dir: Path):
             if not (sub / artifacts["policy"]).is_file():
                 raise FileNotFoundError(f"{skill_dir / SPEC}: by_grasp_type.{t} names {sub}, which has no {artifacts['policy']}")
             _same_observation(cfg, sub / (artifacts.get("config") or "config.yaml"), skill_dir, t)
-        own = _load_net(skill_dir, skill_dir, artifacts) if set(routes) != set(GRASP_TYPES) else None
-        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts) if t in routes else own
+        own = _load_net(skill_dir, skill_dir, artifacts, size) if set(routes) != set(GRASP_TYPES) else None
+        actor = actor_for(GraspTypeRouter({t: _load_net(skill_dir, folders[t], artifacts, size) if t in routes else own
                                            for t in GRASP_TYPES}))
     actor.eval()
     return actor, cfg
