@@ -99,7 +99,9 @@ def test_weights_without_the_hand_widen_and_act_as_before(source):
     with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
         a = plain.actor(TensorDict({"observation": obs}, [6]))
         b = wide.actor(TensorDict({"observation": torch.cat([obs, hands], -1)}, [6]))
-    assert torch.equal(a["action", "move"], b["action", "move"]) and torch.equal(a["action", "grip"], b["action", "grip"])
+    # equal up to rounding: a product over 60 inputs may sum in other blocks than over 53
+    assert torch.allclose(a["action", "move"], b["action", "move"], atol=1e-6, rtol=0)
+    assert torch.equal(a["action", "grip"], b["action", "grip"])
     # the widened columns learn: they are parameters like the others
     first = next(m for m in wide.policy_net.modules() if isinstance(m, torch.nn.Linear))
     assert first.weight.shape[1] == GRASP_LAYOUT.size + HAND[1] and first.weight.requires_grad
