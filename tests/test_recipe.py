@@ -167,3 +167,14 @@ def test_the_tiny_transfer_chain_ranks_side_snapshots_on_the_probe_and_packages_
     steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}
     how = steps["evaluate"].spec.evaluate  # the report is the paper's world, not the randomised one trained in
     assert (how.start, how.grasp_task, how.embodiment) == ("spawn", "paper", "fixed")
+
+
+def test_demo_steps_observe_as_the_command_line_says(tmp_path):
+    """``env.observe_hand`` (or ``env.velocity``) on the command line reaches the demo steps as
+    well as the training steps, so the runs accept the demos; other keys (seed) do not."""
+    line = ["recipe=grasp_and_lift_transfer", f"out={tmp_path}", "env.observe_hand=true", "seed=3"]
+    steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}
+    demos, side = load_config(steps["demos_dm"].overrides), load_config(steps["side_dm"].overrides)
+    assert demos.env.observe_hand and side.env.observe_hand
+    assert demos.env.velocity == side.env.velocity == "decision_mean"
+    assert demos.seed == 0 and side.seed == 3

@@ -24,7 +24,7 @@ import yaml
 from omegaconf import OmegaConf
 
 from vdemo import storage
-from vdemo.config import GRASP_TYPES, ConfigError, load_config, repo_path
+from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, ConfigError, load_config, repo_path
 from vdemo.recipe_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
@@ -45,6 +45,10 @@ class Step:
     kind: str
     spec: object  # the step's entry of recipe.chain
     overrides: list[str] | None = None  # train: the run's config, as composed
+
+
+# the command line's keys that demo steps inherit too: demos must observe as the runs that learn from them
+OBSERVED = tuple(f"env.{k}" for k in OBSERVATION_KEYS)
 
 
 def step_overrides(command_line: list[str]) -> list[str]:
@@ -94,7 +98,8 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             if s.probe is not None:
                 _check_probe(s.probe, f"{where} ({s.name}).probe")
         elif step.kind == "demos":
-            step.overrides = demo_overrides(cfg, [fill(o, cfg, out) for o in s.demos], out / s.name)
+            observed = [o for o in inherited if o.lstrip("+~").split("=", 1)[0] in OBSERVED]  # as the runs observe
+            step.overrides = demo_overrides(cfg, [*observed, *(fill(o, cfg, out) for o in s.demos)], out / s.name)
             try:
                 load_config(step.overrides)
             except Exception as error:  # noqa: BLE001
