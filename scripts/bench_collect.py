@@ -16,7 +16,7 @@ import time
 
 from vdemo.cli import run_cli
 from vdemo.config import ConfigError, load_config, validate
-from vdemo.envs.make import task_layout
+from vdemo.envs.observations import task_layout
 from vdemo.training.agent import Agent
 from vdemo.training.collection import connect_ray, make_collector, sync_weights
 

@@ -5,7 +5,7 @@ import sys
 from omegaconf import OmegaConf
 
 from vdemo.config import repo_path
-from vdemo.envs.make import task_layout
+from vdemo.envs.observations import task_layout
 from vdemo.skills.policy import load_skill_policy
 from vdemo.training.export import export_onnx
 

@@ -19,7 +19,6 @@ from torchrl.envs import DMControlWrapper, ParallelEnv, SerialEnv
 
 from vdemo.config import ConfigError, validate
 from vdemo.envs.grasp import GraspTask
-from vdemo.envs.observations import Layout, layout_for
 from vdemo.envs.physics import TrainingPhysics
 from vdemo.envs.place import PlaceTask
 from vdemo.envs.push import PushTask
@@ -27,11 +26,6 @@ from vdemo.envs.scene import build_training_scene
 from vdemo.envs.vec_env import VdemoVecEnv, make_specs
 
 TASKS = {"grasp": GraspTask, "place": PlaceTask, "push": PushTask}
-
-
-def task_layout(cfg) -> Layout:
-    """The observation layout of ``cfg``'s task, as its envs build it (``env.observe_hand``)."""
-    return layout_for(TASKS[cfg.task.name].layout.name, bool(cfg.env.observe_hand))
 
 
 class TerminationFirstEnvironment(control.Environment):

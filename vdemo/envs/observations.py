@@ -148,6 +148,12 @@ def layout_for(name: str, observe_hand: bool) -> Layout:
     base = LAYOUTS[name]
     return Layout(name, base.fields + (HAND,)) if observe_hand else base
 
+
+def task_layout(cfg) -> Layout:
+    """The observation layout of ``cfg``'s task (each task observes the layout of its name), as
+    its envs build it and its weights read it (``env.observe_hand``)."""
+    return layout_for(cfg.task.name, bool(cfg.env.observe_hand))
+
 # The action both worlds take: dP (3) + dq (4) as one continuous "move", and the grip C. The
 # policy writes them under these TensorDict keys; the env action is their concatenation.
 ACTION_LAYOUT = Layout("action", (("move", 7), ("grip", 1)))

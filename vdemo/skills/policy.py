@@ -13,7 +13,7 @@ from tensordict.nn import InteractionType, set_interaction_type
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, config_from_dict
-from vdemo.envs.observations import GRIP, MOVE, layout_for
+from vdemo.envs.observations import GRIP, MOVE, task_layout
 from vdemo.objectives.action_scaling import move_affine, policy_to_env
 from vdemo.objectives.models import PolicyNet, RunningNorm, actor_for
 from vdemo.objectives.routing import GraspTypeRouter
@@ -66,7 +66,7 @@ def load_skill_policy(skill_dir: Path):
     cfg = config_from_dict(yaml.safe_load(artifact_path(skill_dir, artifacts.get("config"), src,
                                                         "implementation.artifacts.config").read_text()))
     routes = impl.get("by_grasp_type") or {}
-    size = layout_for(cfg.task.name, bool(cfg.env.observe_hand)).size  # a task's layout has its name
+    size = task_layout(cfg).size
     if not routes:
         actor = actor_for(_load_net(skill_dir, skill_dir, artifacts, size))
     else:

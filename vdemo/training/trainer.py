@@ -24,7 +24,8 @@ from vdemo import storage
 from vdemo.collectors.demos import DemoDataset, demo_buffer
 from vdemo.config import repo_path, stage_plan
 from vdemo.envs.embodiment import hand_statistics, read_embodiment
-from vdemo.envs.make import build_physics, task_layout
+from vdemo.envs.make import build_physics
+from vdemo.envs.observations import task_layout
 from vdemo.objectives.action_scaling import env_to_policy, move_affine
 from vdemo.objectives.losses import gail_action, gail_reward, linear, make_losses
 from vdemo.objectives.models import MOVE
