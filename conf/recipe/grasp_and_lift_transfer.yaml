@@ -16,6 +16,10 @@
 # the paper's world (side_rim: 99.0). Continued with a rim in half the episodes (side_mix) or a
 # wrist reaching 0.2 m back (side_forearm), it lost on every robot: not steps here
 # (docs/results.md, "The box's spacing").
+# Run whole with the hand's descriptor (`env.observe_hand=true`, c1dd0ab): side cells with the
+# hold off Panda 199 (seeds 5-9: 200), gen3_2f85 156, panda_2f85 190 / 200, the Panda's 8 cells
+# with all five assists off 378 / 400; the paper's world top 95.8 %, side 82.5 % (docs/results.md,
+# "The transfer recipe with the hand in every step").
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
