@@ -154,6 +154,7 @@ def task_layout(cfg) -> Layout:
     its envs build it and its weights read it (``env.observe_hand``)."""
     return layout_for(cfg.task.name, bool(cfg.env.observe_hand))
 
+
 # The action both worlds take: dP (3) + dq (4) as one continuous "move", and the grip C. The
 # policy writes them under these TensorDict keys; the env action is their concatenation.
 ACTION_LAYOUT = Layout("action", (("move", 7), ("grip", 1)))

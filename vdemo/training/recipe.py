@@ -51,9 +51,14 @@ class Step:
 OBSERVED = tuple(f"env.{k}" for k in OBSERVATION_KEYS)
 
 
+def override_key(override: str) -> str:
+    """The dotted key a Hydra override sets (``+``/``~`` prefixes dropped)."""
+    return override.lstrip("+~").split("=", 1)[0]
+
+
 def step_overrides(command_line: list[str]) -> list[str]:
     """The command line's overrides that every training step inherits (preset=, seed=, ...)."""
-    return [o for o in command_line if o.lstrip("+~").split("=", 1)[0].split(".", 1)[0] not in OWN_KEYS]
+    return [o for o in command_line if override_key(o).split(".", 1)[0] not in OWN_KEYS]
 
 
 def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
@@ -98,7 +103,7 @@ def plan(cfg, command_line: list[str], out: Path) -> list[Step]:
             if s.probe is not None:
                 _check_probe(s.probe, f"{where} ({s.name}).probe")
         elif step.kind == "demos":
-            observed = [o for o in inherited if o.lstrip("+~").split("=", 1)[0] in OBSERVED]  # as the runs observe
+            observed = [o for o in inherited if override_key(o) in OBSERVED]  # as the runs observe
             step.overrides = demo_overrides(cfg, [*observed, *(fill(o, cfg, out) for o in s.demos)], out / s.name)
             try:
                 load_config(step.overrides)
