@@ -244,3 +244,33 @@ def test_set_embodiment_fixes_draws_or_keeps_the_gripper_body(make_cfg):
     assert drawn.env.embodiment.enabled and drawn.env.embodiment.training_fraction == 0.0
     with pytest.raises(ConfigError, match="embodiment=own"):
         set_embodiment(make_cfg(), "own")
+
+
+def test_own_body_episodes_can_be_the_papers_world(make_cfg):
+    """With env.world.own_body_papers_world, the own body's episodes have a cylinder, no rim and
+    a spawn start; the drawn bodies' keep the box, the rim and the start over the object."""
+    shares = ("task=grasp", "env=embodiment", "env.embodiment.training_fraction=0.5", "env.world.rim_fraction=1.0",
+              "env.world.object_box_fraction=1.0", "env.world.overhead_fraction=1.0")
+    cfg = make_cfg(*shares, "env.world.own_body_papers_world=true")
+    w = cfg.env.world
+    env = make_dm_env(cfg, seed=3)
+    seen = set()
+    for _ in range(12):
+        env.reset()
+        p, task, ids = env.physics, env.task, env.physics._ids()
+        own = task.embodiment is task._own_embodiment
+        seen.add(own)
+        box = p.model.ptr.geom_type[ids["obj_geom"]] == mujoco.mjtGeom.mjGEOM_BOX
+        rim = p.data.ptr.mocap_pos[ids["rim_mocap"]][2] == 0.0
+        ee, obj = p.ee_pos(), p.object_pose()[0]
+        over = np.linalg.norm(ee[:2] - obj[:2]) <= w.overhead_radius + 1e-9
+        in_spawn = np.all(ee >= np.array(w.gripper_low) - 1e-6) and np.all(ee <= np.array(w.gripper_high) + 1e-6)
+        assert (box, rim) == (not own, not own)
+        assert in_spawn if own else over
+    assert seen == {True, False}
+    for bad in (("task=grasp", "env.world.own_body_papers_world=true"),
+                ("task=grasp", "env=embodiment", "env.world.own_body_papers_world=true"),
+                ("task=place", "env=embodiment", "env.embodiment.training_fraction=0.5",
+                 "env.world.own_body_papers_world=true")):
+        with pytest.raises(ConfigError, match="env.world.own_body_papers_world=true is for task=grasp"):
+            make_cfg(*bad)

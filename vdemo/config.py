@@ -93,6 +93,12 @@ class WorldConfig:
     rim_fraction: float = 0.0
     rim_height: list[float] = field(default_factory=lambda: [0.02, 0.035])
     rim_distance: list[float] = field(default_factory=lambda: [0.1, 0.2])
+    # grasp with env.embodiment: the episodes on the training gripper's own body are the
+    # paper's world (its cylinders, a spawn start, no rim) whatever the shares above say; the
+    # hand's descriptor (env.observe_hand) tells the policy which world it is in. Fine-tunes
+    # for the arms with a rim in every episode lost 6-17 points of side grasps there
+    # (docs/results.md, "The transfer recipe with the hand in every step").
+    own_body_papers_world: bool = False
 
 
 @dataclass
@@ -558,6 +564,11 @@ def validate(cfg: DictConfig) -> None:
     _range(cfg, "env.world.rim_fraction", 0.0, 1.0)
     _interval(cfg, "env.world.rim_height", 0.005, 0.1)
     _interval(cfg, "env.world.rim_distance", 0.05, 0.4)
+    if cfg.env.world.own_body_papers_world and (cfg.task.name != "grasp" or not cfg.env.embodiment.enabled
+                                                or cfg.env.embodiment.training_fraction == 0):
+        raise ConfigError("env.world.own_body_papers_world=true is for task=grasp with env=embodiment and "
+                          f"env.embodiment.training_fraction > 0 (here task={cfg.task.name}, env.embodiment.enabled="
+                          f"{cfg.env.embodiment.enabled}, training_fraction={cfg.env.embodiment.training_fraction})")
     if cfg.env.world.rim_fraction > 0 and cfg.task.name != "grasp":
         raise ConfigError(f"env.world.rim_fraction={cfg.env.world.rim_fraction} is for task=grasp; "
                           f"task={cfg.task.name} has no rim")

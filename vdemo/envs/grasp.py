@@ -12,7 +12,9 @@ the training pads do, and the object turned with the hand and dropped); with
 ``task.side_closing_max_tilt_deg`` also one whose pads closed further from level than that.
 With ``task.lift_upright_max_deg``, a lift with the object tilted further than that fails.
 With ``env.world.rim_fraction``, some episodes have a low rim beside the object, which the
-hand must not touch (the place box's rim beside a deployed object).
+hand must not touch (the place box's rim beside a deployed object). With
+``env.world.own_body_papers_world``, the episodes on the training gripper's own body have
+none of the three (box, rim, overhead start): the paper's world.
 """
 
 from __future__ import annotations
@@ -49,15 +51,16 @@ class GraspTask(GripperTask):
         radius = self.random.uniform(*w.object_diameter) / 2
         height = self.random.uniform(*self._height_range(stage))
         mass = self.random.uniform(*w.object_mass)
-        box = w.object_box_fraction > 0 and self.random.uniform() < w.object_box_fraction
+        papers = w.own_body_papers_world and self.embodiment is self._own_embodiment
+        box = not papers and w.object_box_fraction > 0 and self.random.uniform() < w.object_box_fraction
         physics.set_object(radius, height, mass, box=box)
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))
         if w.rim_fraction > 0:
-            self._place_rim(physics, xy)
+            self._place_rim(physics, xy, none=papers)
         spawn = self.sample_gripper_position(min_height=height + w.spawn_clearance)
-        if w.overhead_fraction > 0 and self.random.uniform() < w.overhead_fraction:
+        if not papers and w.overhead_fraction > 0 and self.random.uniform() < w.overhead_fraction:
             spawn = self._overhead_start(xy, height)
         self.start_episode(physics, spawn, [1, 0, 0, 0], FINGER_TRAVEL)
         physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
@@ -67,11 +70,11 @@ class GraspTask(GripperTask):
         self._lost = 0
         self._reward = 0.0
 
-    def _place_rim(self, physics, xy) -> None:
+    def _place_rim(self, physics, xy, none: bool = False) -> None:
         """``env.world.rim_*``: the rim on a random side of the object, its near face
-        ``rim_distance`` from the object's axis, or, in the other episodes, parked."""
+        ``rim_distance`` from the object's axis, or, in the other episodes (and with ``none``), parked."""
         w = self.cfg.env.world
-        if self.random.uniform() >= w.rim_fraction:
+        if none or self.random.uniform() >= w.rim_fraction:
             physics.set_rim(None)
             return
         a, d, h = self.random.uniform(-np.pi, np.pi), self.random.uniform(*w.rim_distance), self.random.uniform(*w.rim_height)
