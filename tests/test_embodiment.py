@@ -5,7 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from vdemo.config import CONF_DIR, ConfigError
+from vdemo.config import CONF_DIR, ConfigError, validate
 from vdemo.envs.embodiment import apply_embodiment
 from vdemo.envs.make import make_dm_env
 from vdemo.robots.floating_gripper import PAD_CENTER_Z, PALM_HALF, WRIST_INSIDE
@@ -219,9 +219,14 @@ def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
     body = load_hand_body("panda")
     assert cfg.env.embodiment.pad_half_width == [body.pad_half_width, body.pad_half_width]
     paper = probe_config(make_cfg("task.type_at_closing=true", "task.lift_upright_max_deg=8",
-                                  "env.world.object_box_fraction=0.3"), grasp_task="paper")
+                                  "env.world.object_box_fraction=0.3", "env.world.rim_fraction=1.0"), grasp_task="paper")
     assert not paper.task.type_at_closing and paper.task.lift_upright_max_deg is None
     assert paper.env.world.object_box_fraction == 0.0  # the paper's objects are cylinders
+    assert paper.env.world.rim_fraction == 0.0  # with no rim beside them (a bug until 2026-12-21)
+    papers = ("env=embodiment", "env.embodiment.training_fraction=0.5", "env.world.own_body_papers_world=true")
+    held = probe_config(make_cfg(*papers), hand="panda")  # every episode the Panda's body: the option is moot
+    assert not held.env.world.own_body_papers_world
+    validate(held)
     assert probe_config(make_cfg(), start="spawn").env.world.overhead_fraction == 0.0
     with pytest.raises(ConfigError, match="start=overhead: only grasp skills"):
         probe_config(make_cfg("task=place"), start="overhead")
@@ -242,6 +247,11 @@ def test_set_embodiment_fixes_draws_or_keeps_the_gripper_body(make_cfg):
     assert not fixed.env.embodiment.enabled
     drawn = set_embodiment(make_cfg("env=embodiment", "env.embodiment.training_fraction=0.5"), "random")
     assert drawn.env.embodiment.enabled and drawn.env.embodiment.training_fraction == 0.0
+    for kind in ("fixed", "random"):
+        cfg = set_embodiment(make_cfg("env=embodiment", "env.embodiment.training_fraction=0.5",
+                                      "env.world.own_body_papers_world=true"), kind)
+        assert not cfg.env.world.own_body_papers_world
+        validate(cfg)
     with pytest.raises(ConfigError, match="embodiment=own"):
         set_embodiment(make_cfg(), "own")
 

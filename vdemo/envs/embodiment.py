@@ -112,6 +112,7 @@ def fix_embodiment(cfg, body: Embodiment) -> None:
     draw still runs, so the episodes' other random numbers are those of a drawn world)."""
     e = cfg.env.embodiment
     e.enabled, e.training_fraction = True, 0.0
+    cfg.env.world.own_body_papers_world = False  # no episode has the own body: the probe's options set the world
     for f in fields(Embodiment):
         if f.name != "point_pads":
             value = getattr(body, f.name)

@@ -92,11 +92,12 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     if cfg.task.name != "grasp" and grasp_task != "trained":
         raise ConfigError(f"grasp_task={grasp_task} is for grasp skills, not {cfg.task.name}")
     body = load_hand_body(hand) if hand is not None else None
-    if grasp_task == "paper":  # the paper's task, on its objects (cylinders)
+    if grasp_task == "paper":  # the paper's task, on its objects (cylinders), with no rim beside them
         defaults = {f.name: f.default for f in fields(TaskConfig)}
         for key in OURS:
             setattr(cfg.task, key, defaults[key])
         cfg.env.world.object_box_fraction = 0.0
+        cfg.env.world.rim_fraction = 0.0
     elif grasp_task == "strict":
         cfg.task.type_at_closing = True
         if cfg.task.side_centre_offset is None:
@@ -127,4 +128,5 @@ def set_embodiment(cfg, embodiment: str):
     if embodiment != "trained":
         cfg.env.embodiment.enabled = embodiment == "random"
         cfg.env.embodiment.training_fraction = 0.0  # random: every episode drawn
+        cfg.env.world.own_body_papers_world = False  # the evaluation's options set its world
     return cfg
