@@ -257,10 +257,12 @@ def test_set_embodiment_fixes_draws_or_keeps_the_gripper_body(make_cfg):
 
 
 def test_own_body_episodes_can_be_the_papers_world(make_cfg):
-    """With env.world.own_body_papers_world, the own body's episodes have a cylinder, no rim and
-    a spawn start; the drawn bodies' keep the box, the rim and the start over the object."""
+    """With env.world.own_body_papers_world, the own body's episodes have a cylinder, no rim, a
+    spawn start and the paper's task; the drawn bodies' keep the box, the rim, the start over the
+    object and the strict task."""
     shares = ("task=grasp", "env=embodiment", "env.embodiment.training_fraction=0.5", "env.world.rim_fraction=1.0",
-              "env.world.object_box_fraction=1.0", "env.world.overhead_fraction=1.0")
+              "env.world.object_box_fraction=1.0", "env.world.overhead_fraction=1.0", "task.type_at_closing=true",
+              "task.side_centre_offset=0.5", "task.lift_upright_max_deg=5")
     cfg = make_cfg(*shares, "env.world.own_body_papers_world=true")
     w = cfg.env.world
     env = make_dm_env(cfg, seed=3)
@@ -277,6 +279,8 @@ def test_own_body_episodes_can_be_the_papers_world(make_cfg):
         in_spawn = np.all(ee >= np.array(w.gripper_low) - 1e-6) and np.all(ee <= np.array(w.gripper_high) + 1e-6)
         assert (box, rim) == (not own, not own)
         assert in_spawn if own else over
+        strict = (task.episode_task.type_at_closing, task.episode_task.side_centre_offset, task.episode_task.lift_upright_max_deg)
+        assert strict == ((False, None, None) if own else (True, 0.5, 5.0))
     assert seen == {True, False}
     for bad in (("task=grasp", "env.world.own_body_papers_world=true"),
                 ("task=grasp", "env=embodiment", "env.world.own_body_papers_world=true"),

@@ -94,7 +94,8 @@ class WorldConfig:
     rim_height: list[float] = field(default_factory=lambda: [0.02, 0.035])
     rim_distance: list[float] = field(default_factory=lambda: [0.1, 0.2])
     # grasp with env.embodiment: the episodes on the training gripper's own body are the
-    # paper's world (its cylinders, a spawn start, no rim) whatever the shares above say; the
+    # paper's world (its cylinders, a spawn start, no rim, its task: STRICT_TASK_KEYS at their
+    # defaults) whatever the shares above and the task say; the
     # hand's descriptor (env.observe_hand) tells the policy which world it is in. Fine-tunes
     # for the arms with a rim in every episode lost 6-17 points of side grasps there
     # (docs/results.md, "The transfer recipe with the hand in every step").
@@ -168,6 +169,11 @@ class PhaseConfig:
     gail: bool = True
     bc: bool = False
     actor: bool = True  # false: only the value function learns (a fresh critic's warm-up)
+
+
+# The grasp task's keys that are ours, not the paper's: at their defaults the task is the paper's
+# (evaluate.py grasp_task=paper; env.world.own_body_papers_world).
+STRICT_TASK_KEYS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
 
 @dataclass

@@ -14,14 +14,18 @@ With ``task.lift_upright_max_deg``, a lift with the object tilted further than t
 With ``env.world.rim_fraction``, some episodes have a low rim beside the object, which the
 hand must not touch (the place box's rim beside a deployed object). With
 ``env.world.own_body_papers_world``, the episodes on the training gripper's own body have
-none of the three (box, rim, overhead start): the paper's world.
+none of the three (box, rim, overhead start) and the paper's task (``STRICT_TASK_KEYS`` at their
+defaults): the paper's world.
 """
 
 from __future__ import annotations
 
+from dataclasses import fields, replace
+
 import numpy as np
 
 from vdemo import geometry as geo
+from vdemo.config import STRICT_TASK_KEYS, TaskConfig
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.envs.scene import RIM_HALF_THICKNESS
@@ -42,6 +46,9 @@ class GraspTask(GripperTask):
         self._closed_ok = True  # the grasp now held matched its type when the pads closed
         self._lost = 0
         self._reward = 0.0
+        self.episode_task = self.cfg.task  # this episode's task: the paper's in the paper's world
+        defaults = {f.name: f.default for f in fields(TaskConfig) if f.name in STRICT_TASK_KEYS}
+        self._papers_task = replace(self.cfg.task, **defaults)
 
     def initialize_episode(self, physics):
         self.draw_embodiment(physics)
@@ -52,6 +59,7 @@ class GraspTask(GripperTask):
         height = self.random.uniform(*self._height_range(stage))
         mass = self.random.uniform(*w.object_mass)
         papers = w.own_body_papers_world and self.embodiment is self._own_embodiment
+        self.episode_task = self._papers_task if papers else self.cfg.task
         box = not papers and w.object_box_fraction > 0 and self.random.uniform() < w.object_box_fraction
         physics.set_object(radius, height, mass, box=box)
         xy = self.random.uniform(w.object_low, w.object_high)
@@ -106,7 +114,7 @@ class GraspTask(GripperTask):
 
     def hold_matches(self, physics) -> bool:
         """Side grasps with ``task.side_centre_offset``: the grasp point near the object's centre height."""
-        t = self.cfg.task
+        t = self.episode_task
         if self.grasp_type != "side" or t.side_centre_offset is None:
             return True
         half = physics.object_size()[1] / 2
@@ -115,13 +123,13 @@ class GraspTask(GripperTask):
 
     def closes_level(self, physics) -> bool:
         """``task.side_closing_max_tilt_deg``: a side grasp's pads close this near level."""
-        limit = self.cfg.task.side_closing_max_tilt_deg
+        limit = self.episode_task.side_closing_max_tilt_deg
         if self.grasp_type != "side" or limit is None:
             return True
         return abs(self.hand_tilt_deg(physics) - 90.0) <= limit
 
     def after_step(self, physics):
-        t, sig = self.cfg.task, self.cfg.env.grasp_signal
+        t, sig = self.episode_task, self.cfg.env.grasp_signal
         contacts = physics.contact_summary()
         was_held = self.g_signal
         self.g_signal = physics.grasp_signal(contacts, sig.force_threshold)

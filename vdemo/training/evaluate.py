@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from vdemo.config import ConfigError, TaskConfig
+from vdemo.config import STRICT_TASK_KEYS, ConfigError, TaskConfig
 from vdemo.training.policy import (
     deterministic_episode,
     load_policy,
@@ -22,7 +22,6 @@ STARTS = ("trained", "spawn", "overhead")  # as trained; the spawn region alone 
 GRASP_TASKS = ("trained", "paper", "strict")
 EMBODIMENTS = ("trained", "random", "fixed")  # as the skill was trained; drawn per episode; the model's own
 # the grasp task's keys that are ours, not the paper's: their defaults are the paper's task
-OURS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
 
 
 def run_episodes(policy, cfg, episodes: int, seed: int, grasp_states=None) -> list[bool]:
@@ -94,7 +93,7 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     body = load_hand_body(hand) if hand is not None else None
     if grasp_task == "paper":  # the paper's task, on its objects (cylinders), with no rim beside them
         defaults = {f.name: f.default for f in fields(TaskConfig)}
-        for key in OURS:
+        for key in STRICT_TASK_KEYS:
             setattr(cfg.task, key, defaults[key])
         cfg.env.world.object_box_fraction = 0.0
         cfg.env.world.rim_fraction = 0.0
