@@ -18,8 +18,9 @@
 # (docs/results.md, "The box's spacing").
 # Run whole with the hand's descriptor (`env.observe_hand=true`, c1dd0ab): side cells with the
 # hold off Panda 199 (seeds 5-9: 200), gen3_2f85 156, panda_2f85 190 / 200, the Panda's 8 cells
-# with all five assists off 378 / 400; the paper's world top 95.8 %, side 82.5 % (docs/results.md,
-# "The transfer recipe with the hand in every step").
+# with all five assists off 378 / 400; the paper's world (without the rim its report kept until
+# 4e41977) top 95.1 %, side 94.9 % (docs/results.md, "The transfer recipe with the hand in every
+# step", "The paper's world without the rim").
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
