@@ -7,7 +7,7 @@ naming the offending key. ``load_config`` composes the same tree from Python (te
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 from hydra.core.config_store import ConfigStore
@@ -95,10 +95,10 @@ class WorldConfig:
     rim_distance: list[float] = field(default_factory=lambda: [0.1, 0.2])
     # grasp with env.embodiment: the episodes on the training gripper's own body are the
     # paper's world (its cylinders, a spawn start, no rim, its task: STRICT_TASK_KEYS at their
-    # defaults) whatever the shares above and the task say; the
-    # hand's descriptor (env.observe_hand) tells the policy which world it is in. Fine-tunes
-    # for the arms with a rim in every episode lost 6-17 points of side grasps there
-    # (docs/results.md, "The transfer recipe with the hand in every step").
+    # defaults) whatever the shares above and the task say; the hand's descriptor
+    # (env.observe_hand) tells the policy which world it is in. The transfer skill's side grasps
+    # lost 5 points there; a last side step with this 1 point (docs/results.md, "The paper's
+    # world without the rim").
     own_body_papers_world: bool = False
 
 
@@ -174,6 +174,11 @@ class PhaseConfig:
 # The grasp task's keys that are ours, not the paper's: at their defaults the task is the paper's
 # (evaluate.py grasp_task=paper; env.world.own_body_papers_world).
 STRICT_TASK_KEYS = ("type_at_closing", "side_centre_offset", "side_closing_max_tilt_deg", "lift_upright_max_deg")
+
+
+def papers_task_values() -> dict:
+    """``STRICT_TASK_KEYS`` at their defaults: what makes a grasp task the paper's."""
+    return {f.name: f.default for f in fields(TaskConfig) if f.name in STRICT_TASK_KEYS}
 
 
 @dataclass

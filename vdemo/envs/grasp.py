@@ -20,12 +20,12 @@ defaults): the paper's world.
 
 from __future__ import annotations
 
-from dataclasses import fields, replace
+from dataclasses import replace
 
 import numpy as np
 
 from vdemo import geometry as geo
-from vdemo.config import STRICT_TASK_KEYS, TaskConfig
+from vdemo.config import papers_task_values
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.envs.scene import RIM_HALF_THICKNESS
@@ -47,8 +47,7 @@ class GraspTask(GripperTask):
         self._lost = 0
         self._reward = 0.0
         self.episode_task = self.cfg.task  # this episode's task: the paper's in the paper's world
-        defaults = {f.name: f.default for f in fields(TaskConfig) if f.name in STRICT_TASK_KEYS}
-        self._papers_task = replace(self.cfg.task, **defaults)
+        self._papers_task = replace(self.cfg.task, **papers_task_values()) if self.cfg.env.world.own_body_papers_world else None
 
     def initialize_episode(self, physics):
         self.draw_embodiment(physics)

@@ -3,13 +3,11 @@ seed, mean over ``seeds`` with a 95% t-interval (paper §4.7)."""
 
 from __future__ import annotations
 
-from dataclasses import fields
-
 import numpy as np
 import pandas as pd
 from scipy import stats
 
-from vdemo.config import STRICT_TASK_KEYS, ConfigError, TaskConfig
+from vdemo.config import ConfigError, papers_task_values
 from vdemo.training.policy import (
     deterministic_episode,
     load_policy,
@@ -92,9 +90,8 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
         raise ConfigError(f"grasp_task={grasp_task} is for grasp skills, not {cfg.task.name}")
     body = load_hand_body(hand) if hand is not None else None
     if grasp_task == "paper":  # the paper's task, on its objects (cylinders), with no rim beside them
-        defaults = {f.name: f.default for f in fields(TaskConfig)}
-        for key in STRICT_TASK_KEYS:
-            setattr(cfg.task, key, defaults[key])
+        for key, value in papers_task_values().items():
+            setattr(cfg.task, key, value)
         cfg.env.world.object_box_fraction = 0.0
         cfg.env.world.rim_fraction = 0.0
     elif grasp_task == "strict":
