@@ -97,8 +97,8 @@ class WorldConfig:
     # paper's world (its cylinders, a spawn start, no rim, its task: STRICT_TASK_KEYS at their
     # defaults) whatever the shares above and the task say; the hand's descriptor
     # (env.observe_hand) tells the policy which world it is in. The transfer skill's side grasps
-    # lost 5 points there; a last side step with this 1 point (docs/results.md, "The paper's
-    # world without the rim").
+    # fell to 94.9 % there; a last side step with this option reached 98.1 % (docs/results.md,
+    # "The paper's world without the rim").
     own_body_papers_world: bool = False
 
 
