@@ -23,13 +23,14 @@ from omegaconf import DictConfig
 from vdemo.cli import user_errors
 from vdemo.config import register_configs, repo_path, validate
 from vdemo.training import run_folder
+from vdemo.training.interrupts import interrupts_propagate
 from vdemo.training.trainer import train
 
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     logging.getLogger("torchrl").setLevel(logging.WARNING)  # its storage set-up notes are not the job's progress
-    with user_errors():
+    with interrupts_propagate(), user_errors():  # a preemption's requeue exit reaches submitit
         validate(cfg)
         if cfg.recipe.name is not None:
             from vdemo.training.recipe import run_recipe, state_name

@@ -209,3 +209,33 @@ def test_grasp_types_that_observe_different_velocities_are_refused(tmp_path):
     top_config.write_text(yaml.safe_dump(cfg))
     with pytest.raises(ValueError, match="top weights were trained with env.velocity=decision_mean"):
         load_skill_policy(skill)
+
+
+def test_an_interrupt_inside_a_tensordict_block_leaves_training_as_itself(tmp_path, monkeypatch):
+    """A preemption's SystemExit (submitit's requeue) or a Ctrl-C that lands inside a
+    tensordict ``with`` block (the PPO loss's ``to_module``) once became a RuntimeError, so
+    the job ended as failed instead of being requeued."""
+    from vdemo.training import trainer
+
+    def interrupted_update(agent, losses, demos, n_demo, cfg, phase, batch, progress):
+        with batch.unlock_():
+            raise SystemExit(173)
+
+    monkeypatch.setattr(trainer, "update", interrupted_update)
+    cfg = load_config(["task=grasp", "stage=fixed_height", *TINY])
+    with pytest.raises(SystemExit) as exit_:
+        train(cfg, tmp_path / "run")
+    assert exit_.value.code == 173
+
+
+@pytest.mark.parametrize("interrupt", [KeyboardInterrupt, SystemExit])
+def test_interrupts_propagate_passes_other_errors_unchanged(interrupt):
+    from tensordict import TensorDict
+
+    from vdemo.training.interrupts import interrupts_propagate
+
+    td = TensorDict({"a": torch.zeros(1)}, [])
+    with pytest.raises(interrupt), interrupts_propagate(), td.unlock_():
+        raise interrupt()
+    with pytest.raises(RuntimeError, match="not this"), interrupts_propagate(), td.unlock_():
+        raise RuntimeError("not this")

@@ -33,6 +33,7 @@ from vdemo.training import checkpoint as ckpt
 from vdemo.training import run_folder
 from vdemo.training.agent import Agent, load_skill_weights, set_lr, start_policy
 from vdemo.training.collection import collector_seed, make_collector, sync_weights
+from vdemo.training.interrupts import interrupts_propagate
 from vdemo.training.place_starts import grasp_states_for_place
 from vdemo.training.run_folder import CHECKPOINT, FINAL, METRICS, SNAPSHOT
 
@@ -57,7 +58,7 @@ def train(cfg, run_dir: Path, *, grasp_states=None, stop_after: int | None = Non
     ``register``: a finished, sound run becomes ``latest:<task>/<stage>``."""
     run_dir = Path(run_dir)
     phases, init_from = stage_plan(cfg)
-    with run_folder.claim(cfg, run_dir) as saved:
+    with interrupts_propagate(), run_folder.claim(cfg, run_dir) as saved:
         if grasp_states is None and cfg.task.name == "place":
             grasp_states = grasp_states_for_place(cfg, run_dir)
         return _train(cfg, run_dir, phases, init_from, saved, grasp_states, stop_after, register)
