@@ -14,7 +14,9 @@
 on its cylinders (a grasp counts whenever held in its band); ``strict`` counts a side grasp
 only if the pads closed in its band and near the object's centre height
 (task.type_at_closing, task.side_centre_offset 0.5 unless the skill has one).
-``types=[side]`` evaluates those grasp types alone.
+``types=[side]`` evaluates those grasp types alone. ``objects=[wine_glass]``: every episode's
+object one of these deployment objects (conf/tabletop_objects/), as the skills see it (its
+bounding box) and as it stands (a solid of revolution as stacked cylinders).
 
 Prints success per grasp type and writes evaluation.json into a new folder under
 ``outputs/evaluate/``, or to ``out=``; ``save=true`` writes it beside the skill (or checkpoint),
@@ -26,14 +28,14 @@ import sys
 import time
 from pathlib import Path
 
-from vdemo.cli import int_option, parse_options, run_cli
+from vdemo.cli import int_option, list_option, parse_options, run_cli
 from vdemo.config import GRASP_TYPES, ConfigError, repo_path
 from vdemo.skills.policy import load_skill_policy
 from vdemo.training.evaluate import EMBODIMENTS, FULL_HEIGHT, evaluate, evaluation_config, probe_config, set_embodiment
 from vdemo.training.policy import load_policy
 
 OPTIONS = ("skill", "skills", "checkpoint", "episodes", "seeds", "first_seed", "object_height", "grasp_states", "out",
-           "save", "embodiment", "start", "hand", "grasp_task", "types")
+           "save", "embodiment", "start", "hand", "grasp_task", "types", "objects")
 
 
 def output_path(opts, source: Path) -> Path:
@@ -75,7 +77,7 @@ def main(argv: list[str]) -> None:
         raise ConfigError(f"types= is for grasp skills, not {cfg.task.name}")
     cfg = evaluation_config(cfg, object_height=opts.get("object_height", FULL_HEIGHT), grasp_types=types)
     cfg = probe_config(cfg, hand=str(opts.hand) if "hand" in opts else None, start=opts.get("start", "trained"),
-                       grasp_task=opts.get("grasp_task", "trained"))
+                       grasp_task=opts.get("grasp_task", "trained"), objects=list_option(opts, "objects"))
     set_embodiment(cfg, embodiment)
     states = None
     if cfg.task.name == "place":  # starts: grasp end states of the trained grasp policy, if packaged

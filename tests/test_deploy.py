@@ -6,13 +6,12 @@ from omegaconf import OmegaConf
 
 from conftest import ROOT
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
-from vdemo.deploy.arm import Robot, RobotConfigError
-from vdemo.deploy.objects import revolution_mesh, sample_object
-from vdemo.deploy.arm import ROBOT_PREFIX
+from vdemo.deploy.arm import ROBOT_PREFIX, Robot, RobotConfigError
+from vdemo.deploy.objects import revolution_mesh
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
 from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
-from vdemo.object_config import object_config
+from vdemo.object_config import object_config, sample_object
 
 RCFG = compose_robot_config("panda")
 

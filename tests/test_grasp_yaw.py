@@ -6,8 +6,8 @@ from test_deploy import RCFG, Fumble
 from vdemo import geometry as geo
 from vdemo.deploy.arm import Robot
 from vdemo.deploy.grasp_yaw import clear_grasp_yaw, footprint_clearance
-from vdemo.deploy.objects import sample_object
 from vdemo.deploy.tabletop import build_tabletop
+from vdemo.object_config import sample_object
 
 HALF = (0.1, 0.03)  # a Panda-like open hand: long along the closing axis
 

@@ -14,12 +14,12 @@ from conftest import ROOT
 from vdemo.config import ConfigError, load_config
 from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot
-from vdemo.deploy.objects import sample_object
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
 from vdemo.envs.embodiment import hand_descriptor, hand_statistics, load_hand_body, read_embodiment
 from vdemo.envs.make import build_physics, make_env
 from vdemo.envs.observations import GRASP_LAYOUT, HAND, HAND_DESCRIPTOR, layout_for, observation_fields, task_layout
+from vdemo.object_config import sample_object
 from vdemo.robot_config import validate_robot
 from vdemo.training.agent import Agent, load_skill_weights, start_policy
 

@@ -3,7 +3,7 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from vdemo.deploy.objects import piece_volumes, sample_object
+from vdemo.object_config import piece_volumes, sample_object
 
 
 def _com_height(profile, volumes):

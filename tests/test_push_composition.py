@@ -35,7 +35,7 @@ def test_objects_wider_than_the_hand_opens_are_pushable_not_graspable():
 
 
 def test_a_glass_wider_than_the_hand_opens_is_graspable_by_its_stem():
-    from vdemo.deploy.objects import sample_object
+    from vdemo.object_config import sample_object
 
     rng = np.random.default_rng(0)
     glass, wide = sample_object("wine_glass", rng), sample_object("wide_cylinder", rng)

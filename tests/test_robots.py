@@ -8,9 +8,9 @@ from omegaconf import OmegaConf
 from vdemo import geometry as geo
 from vdemo.config import ConfigError
 from vdemo.deploy.arm import Robot, RobotConfigError, load_robot_spec
-from vdemo.deploy.objects import sample_object
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
+from vdemo.object_config import sample_object
 from vdemo.robot_config import validate_robot
 
 ROBOTS = ["panda", "gen3_2f85", "panda_2f85"]

@@ -6,9 +6,9 @@ import pytest
 from test_deploy import Hold
 from test_grasp_yaw import _scene
 from vdemo.config import load_config
-from vdemo.deploy.objects import sample_object
 from vdemo.deploy.runtime import Runtime
 from vdemo.deploy_config import compose_deploy_config, compose_plan_config
+from vdemo.object_config import sample_object
 from vdemo.planning.abstraction import Grid
 from vdemo.skills.repository import build_domain
 

@@ -37,6 +37,16 @@ def int_option(opts, key: str, default: int, lo: int | None = None) -> int:
     return value
 
 
+def list_option(opts, key: str) -> list[str] | None:
+    """A list of names given as ``key=a`` or ``key=[a,b]``; None when not given."""
+    if key not in opts:
+        return None
+    value = opts[key]
+    if isinstance(value, (int, float, bool)) or value is None:
+        raise ConfigError(f"{key}={value!r}: give a name or a list of names")
+    return [str(value)] if isinstance(value, str) else [str(v) for v in value]
+
+
 def is_user_error(err: BaseException) -> bool:
     """The project's own errors about input (they all derive from ValueError), missing files,
     and Hydra's composition errors (a misspelt key, a bad value)."""

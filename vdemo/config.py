@@ -100,6 +100,13 @@ class WorldConfig:
     # fell to 94.9 % there; a last side step with this option reached 98.1 % (docs/results.md,
     # "The paper's world without the rim").
     own_body_papers_world: bool = False
+    # grasp: a share of episodes whose object is one of these deployment objects
+    # (conf/tabletop_objects/<name>.yaml, drawn from its own ranges; a solid of revolution as a
+    # stack of cylinders, TrainingPhysics.set_revolution) instead of a cylinder or box. The
+    # skills see only the bounding box: a wine glass's (0.064-0.08 m across) is wider than any
+    # training cylinder's, and every side fine-tune lost some of the Panda's glasses.
+    tabletop_objects: list[str] = field(default_factory=list)
+    tabletop_fraction: float = 0.0
 
 
 @dataclass
@@ -520,6 +527,24 @@ def _grasp_types(cfg: DictConfig, key: str):
             raise ConfigError(f"{key} contains {t!r}; allowed: {GRASP_TYPES}")
 
 
+def _tabletop_objects(cfg) -> None:
+    from vdemo.object_config import object_config  # it reads the conf folder this module names
+
+    w = cfg.env.world
+    _range(cfg, "env.world.tabletop_fraction", 0.0, 1.0)
+    for name in w.tabletop_objects:
+        try:
+            object_config(name)
+        except ConfigError as error:
+            raise ConfigError(f"env.world.tabletop_objects: {error}") from None
+    if w.tabletop_fraction > 0 and not w.tabletop_objects:
+        raise ConfigError(f"env.world.tabletop_fraction={w.tabletop_fraction} draws from env.world.tabletop_objects, "
+                          "which is empty: name objects of conf/tabletop_objects/")
+    if w.tabletop_fraction > 0 and cfg.task.name != "grasp":
+        raise ConfigError(f"env.world.tabletop_fraction={w.tabletop_fraction} is for task=grasp; "
+                          f"task.name={cfg.task.name!r} draws only cylinders")
+
+
 def _embodiment(cfg: DictConfig) -> None:
     key = "env.embodiment"
     for name, lo, hi in (("pad_half_width", 0.003, 0.025), ("pad_half_length", 0.004, 0.03),
@@ -580,6 +605,7 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("env.world.own_body_papers_world=true is for task=grasp with env=embodiment and "
                           f"env.embodiment.training_fraction > 0 (here task={cfg.task.name}, env.embodiment.enabled="
                           f"{cfg.env.embodiment.enabled}, training_fraction={cfg.env.embodiment.training_fraction})")
+    _tabletop_objects(cfg)
     if cfg.env.world.rim_fraction > 0 and cfg.task.name != "grasp":
         raise ConfigError(f"env.world.rim_fraction={cfg.env.world.rim_fraction} is for task=grasp; "
                           f"task={cfg.task.name} has no rim")

@@ -46,6 +46,7 @@ class SelectProbeConfig:
     hand: str | None = None  # conf/hand_body/<hand>.yaml: the training gripper's body held at a deployed hand's
     start: str = "trained"  # trained, spawn or overhead
     grasp_task: str = "trained"  # trained, paper or strict
+    objects: list[str] | None = None  # every episode's object one of these (conf/tabletop_objects/)
     grasp_types: list[str] | None = None
     episodes: int | None = None
     seeds: int | None = None

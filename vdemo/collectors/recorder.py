@@ -191,7 +191,7 @@ def _record(cfg, out: Path, frontend: Frontend, progress) -> RecordStats:
             stats.attempts[kind] += 1
             success = bool(ep[-1]["next", "success"].item())
             failure = "" if success else env.dm_task.failure or ("kept before success" if decision == KEEP else "timeout")
-            state = record_grasp_state(env.dm_physics) if success and task == "grasp" and not env.dm_physics.object_is_box() else None
+            state = record_grasp_state(env.dm_physics) if success and task == "grasp" and env.dm_physics.object_kind() == "cylinder" else None
             if success:
                 stats.successes[kind] += 1
             else:

@@ -10,8 +10,7 @@ from vdemo.collectors.scripted_operator import ScriptedOperator
 from vdemo.collectors.teleop import controller_to_action
 from vdemo.deploy.arm import Robot, hand_extents
 from vdemo.config import ConfigError
-from vdemo.deploy.objects import sample_object
-from vdemo.object_config import object_config
+from vdemo.object_config import object_config, sample_object
 from vdemo.deploy.runtime import Runtime
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.planning.abstraction import BOX, Grid

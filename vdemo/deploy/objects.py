@@ -12,74 +12,14 @@ which is all the policies observe of it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from itertools import pairwise
 
 import mujoco
 import numpy as np
 
-from vdemo.object_config import object_config
+from vdemo.object_config import ObjectSpec, piece_volumes
 
 SEGMENTS = 24
-
-
-@dataclass(frozen=True)
-class ObjectSpec:
-    kind: str  # the object's name (its config file)
-    half_extents: tuple[float, float, float]
-    mass: float
-    profile: tuple[tuple[float, float], ...] = ()  # (z from the base, radius) for revolutions
-    shell_from: float | None = None  # z from the base above which the object is a thin shell
-    shape: str = "revolution"  # cylinder | box | revolution
-
-    @property
-    def narrowest_width(self) -> float:
-        """The narrowest width a parallel grasp can close on: a revolution's thinnest ring (a
-        glass's stem, a bottle's neck), a box's or cylinder's width. Its bounding box, all a
-        skill observes, can be wider than the hand opens while this is not."""
-        if self.profile:
-            return 2 * min(r for _, r in self.profile)
-        return 2 * min(self.half_extents[:2])
-
-
-SHELL_THICKNESS = 0.002  # glass wall of a wine glass's bowl
-
-
-def sample_object(kind: str, rng: np.random.Generator) -> ObjectSpec:
-    """One object of config ``kind``, its sizes and mass drawn from the config's ranges."""
-    cfg = object_config(kind)
-    mass = float(rng.uniform(*cfg.mass))
-    if cfg.shape == "cylinder":
-        r = rng.uniform(*cfg.diameter) / 2
-        h = rng.uniform(*cfg.height)
-        return ObjectSpec(kind, (r, r, h / 2), mass, shape="cylinder")
-    if cfg.shape == "box":
-        e = rng.uniform(*cfg.edge) / 2
-        return ObjectSpec(kind, (e, e, e), mass, shape="box")
-    shell_from = None
-    if cfg.scale is not None:
-        scale = rng.uniform(*cfg.scale)
-        prof = [(z * scale, r * scale) for z, r in cfg.profile]
-        shell_from = None if cfg.shell_from is None else cfg.shell_from * scale
-    else:
-        radius = rng.uniform(*cfg.diameter) / 2
-        prof = [(z, f * radius) for z, f in cfg.profile]
-        shell_from = cfg.shell_from
-    rmax, height = max(r for _, r in prof), prof[-1][0]
-    return ObjectSpec(kind, (rmax, rmax, height / 2), mass, tuple(prof), shell_from, shape="revolution")
-
-
-def piece_volumes(profile, shell_from: float | None = None) -> list[float]:
-    """Material volume of each frustum between consecutive rings: solid, or above
-    ``shell_from`` a wall of SHELL_THICKNESS (a glass's bowl is hollow, so its mass, and its
-    centre of mass, sit far lower than a solid glass-shaped body's)."""
-    out = []
-    for (z0, r0), (z1, r1) in pairwise(profile):
-        if shell_from is not None and z0 >= shell_from - 1e-9:
-            out.append(np.pi * (r0 + r1) * np.hypot(z1 - z0, r1 - r0) * SHELL_THICKNESS)
-        else:
-            out.append(np.pi * (r0**2 + r0 * r1 + r1**2) * (z1 - z0) / 3)
-    return out
 
 
 def _ring(z: float, r: float) -> np.ndarray:

@@ -11,7 +11,8 @@ from __future__ import annotations
 import mujoco
 
 from vdemo.deploy.arm import ROBOT_PREFIX, load_robot_spec
-from vdemo.deploy.objects import ObjectSpec, add_object
+from vdemo.deploy.objects import add_object
+from vdemo.object_config import ObjectSpec
 from vdemo.planning.abstraction import BOX_INNER, BOX_WALL
 
 TABLE, BOX = "table", "box"

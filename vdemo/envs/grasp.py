@@ -11,7 +11,8 @@ turned into it while held (in deployment the hand's pads do not pivot about the 
 the training pads do, and the object turned with the hand and dropped); with
 ``task.side_closing_max_tilt_deg`` also one whose pads closed further from level than that.
 With ``task.lift_upright_max_deg``, a lift with the object tilted further than that fails.
-With ``env.world.rim_fraction``, some episodes have a low rim beside the object, which the
+With ``env.world.tabletop_fraction``, some episodes' object is a deployment object (a wine
+glass, a bottle) drawn from its own config. With ``env.world.rim_fraction``, some episodes have a low rim beside the object, which the
 hand must not touch (the place box's rim beside a deployed object). With
 ``env.world.own_body_papers_world``, the episodes on the training gripper's own body have
 none of the three (box, rim, overhead start) and the paper's task (``STRICT_TASK_KEYS`` at their
@@ -29,9 +30,20 @@ from vdemo.config import papers_task_values
 from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.envs.scene import RIM_HALF_THICKNESS
+from vdemo.object_config import sample_object
 from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
+
+
+def set_tabletop_object(physics, obj) -> float:
+    """A deployment object (``object_config.sample_object``) as this world's object; its height."""
+    hx, _, hz = obj.half_extents
+    if obj.shape == "revolution":
+        physics.set_revolution(obj.profile, obj.mass, obj.shell_from)
+    else:
+        physics.set_object(hx, 2 * hz, obj.mass, box=obj.shape == "box")
+    return 2 * hz
 
 
 class GraspTask(GripperTask):
@@ -60,7 +72,11 @@ class GraspTask(GripperTask):
         papers = w.own_body_papers_world and self.embodiment is self._own_embodiment
         self.episode_task = self._papers_task if papers else self.cfg.task
         box = not papers and w.object_box_fraction > 0 and self.random.uniform() < w.object_box_fraction
-        physics.set_object(radius, height, mass, box=box)
+        if not papers and w.tabletop_fraction > 0 and self.random.uniform() < w.tabletop_fraction:
+            name = w.tabletop_objects[self.random.randint(len(w.tabletop_objects))]
+            height = set_tabletop_object(physics, sample_object(name, self.random))
+        else:
+            physics.set_object(radius, height, mass, box=box)
         xy = self.random.uniform(w.object_low, w.object_high)
         yaw = self.random.uniform(-np.pi, np.pi)
         physics.set_object_pose([xy[0], xy[1], height / 2], geo.axis_angle_quat([0, 0, 1], yaw))

@@ -46,9 +46,9 @@ def record_grasp_state(physics) -> dict:
     g_quat = physics.gripper_quat()
     rot = geo.quat_to_mat(g_quat)
     base = physics.ee_pos() - rot @ np.array([0, 0, PAD_CENTER_Z])
-    if physics.object_is_box():
-        raise GraspStatesError("a grasp state holds a cylinder; this episode's object is a box "
-                               "(env.world.object_box_fraction): place starts from cylinders only")
+    if physics.object_kind() != "cylinder":
+        raise GraspStatesError(f"a grasp state holds a cylinder; this episode's object is a {physics.object_kind()} "
+                               "(env.world.object_box_fraction, tabletop_fraction): place starts from cylinders only")
     radius, height = physics.object_size()
     return dict(
         object_radius=radius, object_height=height,

@@ -24,6 +24,7 @@ from vdemo.envs.place import PlaceTask
 from vdemo.envs.push import PushTask
 from vdemo.envs.scene import build_training_scene
 from vdemo.envs.vec_env import VdemoVecEnv, make_specs
+from vdemo.object_config import object_config
 
 TASKS = {"grasp": GraspTask, "place": PlaceTask, "push": PushTask}
 
@@ -48,8 +49,15 @@ def build_physics(cfg) -> TrainingPhysics:
         pad_friction=p.pad_friction, finger_kp=p.finger_kp, finger_force=p.finger_force,
         finger_timeconst=p.finger_timeconst, impratio=p.impratio, rim=w.rim_fraction > 0,
         wrist=cfg.env.embodiment.enabled and cfg.env.embodiment.wrist_radius[1] > 0,
+        pieces=object_pieces(w.tabletop_objects) if w.tabletop_fraction > 0 else 1,
     )
     return TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))
+
+
+def object_pieces(names) -> int:
+    """The object geoms a world needs for these deployment objects: a solid of revolution
+    one per pair of its profile's rings."""
+    return max([1, *(len(object_config(n).profile) - 1 for n in names if object_config(n).shape == "revolution")])
 
 
 def raw_physics_rate(cfg, steps: int, repeats: int = 1) -> float:

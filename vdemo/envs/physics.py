@@ -3,17 +3,23 @@
 Object resizing: the pitfall list warns that changing a geom's size does not update mass
 and inertia. ``set_object`` writes shape, size, mass, principal inertia, bounding radius and
 AABB of the cylinder (or box) analytically and recomputes the derived constants with ``mj_setConst``;
-a test compares the result with a freshly compiled model.
+``set_revolution`` does the same for a solid of revolution (a deployment object's profile,
+``conf/tabletop_objects/``) as a stack of cylinders, one per pair of its rings, with its
+centre of mass where the profile's material puts it; tests compare both with freshly
+compiled models.
 """
 
 from __future__ import annotations
+
+from itertools import pairwise
 
 import mujoco
 import numpy as np
 from dm_control.mujoco import Physics
 
 from vdemo import geometry as geo
-from vdemo.envs.scene import OBJECT, OBJECT_GEOM, PARKED, RIM, RIM_GEOM, TABLE_GEOM, ZONE
+from vdemo.envs.scene import OBJECT, OBJECT_GEOM, OBJECT_PIECE, PARKED, RIM, RIM_GEOM, TABLE_GEOM, ZONE
+from vdemo.object_config import piece_volumes
 from vdemo.robots.floating_gripper import FINGER_TRAVEL, NAMES, PAD_CENTER_Z
 
 
@@ -30,8 +36,12 @@ class TrainingPhysics(Physics):
                 g for g in range(m.ngeom)
                 if m.geom_bodyid[g] == gripper_body or m.body_parentid[m.geom_bodyid[g]] == gripper_body
             }
+            pieces = [geom(OBJECT_GEOM)]
+            while geom(f"{OBJECT_PIECE}{len(pieces)}") >= 0:
+                pieces.append(geom(f"{OBJECT_PIECE}{len(pieces)}"))
             self._id_cache = dict(
-                obj_body=body(OBJECT), obj_geom=geom(OBJECT_GEOM), table=geom(TABLE_GEOM),
+                obj_body=body(OBJECT), obj_geom=pieces[0], obj_pieces=tuple(pieces), obj_geom_set=frozenset(pieces),
+                table=geom(TABLE_GEOM),
                 base=gripper_body, weld=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, NAMES.weld),
                 target_mocap=m.body_mocapid[body(NAMES.target)],
                 zone_mocap=m.body_mocapid[body(ZONE)],
@@ -60,28 +70,82 @@ class TrainingPhysics(Physics):
             m.geom_size[g] = [radius, height / 2, 0.0]
             m.geom_rbound[g] = np.hypot(radius, height / 2)
             ixx, izz = mass * (3 * radius**2 + height**2) / 12.0, mass * radius**2 / 2.0
+        m.geom_pos[g] = 0.0
         m.geom_aabb[g] = [0, 0, 0, radius, radius, height / 2]
+        self._use_pieces(1)
         m.body_mass[b] = mass
         m.body_inertia[b] = [ixx, ixx, izz]
+        m.body_ipos[b] = 0.0
         mujoco.mj_setConst(m, self.data.ptr)
-        self._shape = None
+        self._set_shape("box" if box else "cylinder", radius, height)
+
+    def set_revolution(self, profile, mass: float, shell_from: float | None = None) -> None:
+        """A solid of revolution: ``profile`` (z from the base, radius) pairs, a cylinder of
+        the mean radius between each two (the deployed object's convex pieces, ``deploy.objects``,
+        are the frustums themselves); mass shared by the pieces' material volumes
+        (``piece_volumes``: above ``shell_from`` a thin wall), so the centre of mass sits where
+        the deployed object's does. The body frame stays at the bounding box's centre."""
+        m, ids = self.model.ptr, self._ids()
+        pieces, b = ids["obj_pieces"], ids["obj_body"]
+        if len(profile) - 1 > len(pieces):
+            raise ValueError(f"a profile of {len(profile) - 1} pieces; this world's object has {len(pieces)} "
+                             "(env.world.tabletop_objects sets them when the world is built)")
+        height = profile[-1][0]
+        masses = mass * np.asarray(piece_volumes(profile, shell_from)) / sum(piece_volumes(profile, shell_from))
+        rows = [((z0 + z1) / 2 - height / 2, (r0 + r1) / 2, (z1 - z0) / 2, shell_from is not None and z0 >= shell_from - 1e-9)
+                for (z0, r0), (z1, r1) in pairwise(profile)]
+        com = float(np.dot(masses, [z for z, *_ in rows])) / mass
+        ixx = izz = 0.0
+        for g, mi, (z, r, half, shell) in zip(pieces, masses, rows):
+            m.geom_type[g] = mujoco.mjtGeom.mjGEOM_CYLINDER
+            m.geom_size[g] = [r, half, 0.0]
+            m.geom_pos[g] = [0.0, 0.0, z]
+            m.geom_rbound[g] = np.hypot(r, half)
+            m.geom_aabb[g] = [0, 0, 0, r, r, half]
+            if shell:  # a thin wall: its mass on the radius
+                ixx += mi * (r**2 / 2 + (2 * half) ** 2 / 12 + (z - com) ** 2)
+                izz += mi * r**2
+            else:
+                ixx += mi * ((3 * r**2 + (2 * half) ** 2) / 12 + (z - com) ** 2)
+                izz += mi * r**2 / 2
+        self._use_pieces(len(rows))
+        m.body_mass[b] = mass
+        m.body_inertia[b] = [ixx, ixx, izz]
+        m.body_ipos[b] = [0.0, 0.0, com]
+        mujoco.mj_setConst(m, self.data.ptr)
+        self._set_shape("revolution", max(r for _, r in profile), height)
+
+    def _use_pieces(self, n: int) -> None:
+        """The object's first ``n`` geoms collide and show; the others are off."""
+        m, pieces = self.model.ptr, self._ids()["obj_pieces"]
+        for i, g in enumerate(pieces):
+            on = i < n
+            m.geom_contype[g] = m.geom_conaffinity[g] = 1 if on else 0
+            m.geom_rgba[g, 3] = 1.0 if on else 0.0
+
+    def _set_shape(self, kind: str, radius: float, height: float) -> None:
+        self._shape = (kind, radius, height, geo.CORNER_SIGNS * np.array([radius, radius, height / 2]))
 
     def _object_shape(self) -> tuple:
-        """(is box, radius or half edge, height, corner offsets (8, 3) in the body frame), read
-        from the model once per ``set_object``: the corners are needed every decision."""
+        """(kind, radius or half edge, height, corner offsets (8, 3) in the body frame): set
+        by ``set_object`` / ``set_revolution``, or read once from a freshly compiled model;
+        the corners are needed every decision."""
         if getattr(self, "_shape", None) is None:
             g = self._ids()["obj_geom"]
             size = self.model.ptr.geom_size[g]
             box = bool(self.model.ptr.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX)
-            r, h = float(size[0]), float(2 * (size[2] if box else size[1]))
-            self._shape = (box, r, h, geo.CORNER_SIGNS * np.array([r, r, h / 2]))
+            self._set_shape("box" if box else "cylinder", float(size[0]), float(2 * (size[2] if box else size[1])))
         return self._shape
 
-    def object_is_box(self) -> bool:
+    def object_kind(self) -> str:
+        """cylinder, box or revolution."""
         return self._object_shape()[0]
 
+    def object_is_box(self) -> bool:
+        return self._object_shape()[0] == "box"
+
     def object_size(self) -> tuple[float, float]:
-        """(radius or half edge, height)."""
+        """(radius or half edge, height); a solid of revolution's largest radius."""
         return self._object_shape()[1:3]
 
     def object_half_extents(self) -> np.ndarray:
@@ -168,18 +232,18 @@ class TrainingPhysics(Physics):
         ids, m, d = self._ids(), self.model.ptr, self.data.ptr
         left = right = 0.0
         gripper_table = object_table = False
-        obj, table, rim, grip = ids["obj_geom"], ids["table"], ids["rim"], ids["gripper_geom_set"]
+        obj, table, rim, grip = ids["obj_geom_set"], ids["table"], ids["rim"], ids["gripper_geom_set"]
         lpad, rpad = ids["left_pad"], ids["right_pad"]
         force = None
         for i, (a, b) in enumerate(zip(d.contact.geom1.tolist(), d.contact.geom2.tolist())):
             if a == table or b == table:
                 other = b if a == table else a
                 gripper_table = gripper_table or other in grip
-                object_table = object_table or other == obj
+                object_table = object_table or other in obj
             elif a == rim or b == rim:  # the hand on the rim is a collision, as on the table
                 gripper_table = gripper_table or (b if a == rim else a) in grip
-            elif a == obj or b == obj:
-                other = b if a == obj else a
+            elif a in obj or b in obj:
+                other = b if a in obj else a
                 if other == lpad or other == rpad:
                     if force is None:
                         force = np.zeros(6)

@@ -1,4 +1,4 @@
-"""MjSpec builder for the training world: a table, one cylinder, the floating gripper.
+"""MjSpec builder for the training world: a table, one object, the floating gripper.
 
 The table top is the plane z = 0 and the origin is the centre of the object area, so every
 position the policy observes is expressed in that table frame. The place target zone is a
@@ -13,6 +13,7 @@ from vdemo.robots.floating_gripper import add_floating_gripper
 
 OBJECT = "object"
 OBJECT_GEOM = "object_geom"
+OBJECT_PIECE = "object_piece"  # + 1, 2, ...: the further pieces of a stacked object (``pieces``)
 TABLE_GEOM = "table"
 ZONE = "target_zone"
 RIM, RIM_GEOM = "rim", "rim_geom"
@@ -37,9 +38,13 @@ def build_training_scene(
     impratio: float,
     rim: bool = False,
     wrist: bool = False,
+    pieces: int = 1,
 ) -> mujoco.MjSpec:
     """``rim``: a low wall (a mocap body) that an episode places beside the object or parks
-    under the table; ``wrist``: the gripper's wrist geom (``add_floating_gripper``)."""
+    under the table; ``wrist``: the gripper's wrist geom (``add_floating_gripper``);
+    ``pieces``: the object's geoms, the first the cylinder (or box), the others stacked
+    cylinders that a solid of revolution uses (``TrainingPhysics.set_revolution``), built
+    without mass, and without contacts until an episode draws one."""
     spec = mujoco.MjSpec()
     spec.modelname = "vdemo_training"
     spec.option.timestep = timestep
@@ -59,11 +64,18 @@ def build_training_scene(
 
     obj = world.add_body(name=OBJECT, pos=[0, 0, object_height / 2])
     obj.add_freejoint(name="object_free")
+    if pieces > 1:
+        obj.simple = 0  # a solid of revolution moves the centre of mass off the body frame
     obj.add_geom(
         name=OBJECT_GEOM, type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         size=[object_radius, object_height / 2, 0], mass=object_mass,
         friction=[object_friction, 0.005, 0.0001], rgba=[0.2, 0.5, 0.9, 1],
     )
+    for i in range(1, pieces):
+        obj.add_geom(
+            name=f"{OBJECT_PIECE}{i}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.001, 0.001, 0], mass=0,
+            friction=[object_friction, 0.005, 0.0001], rgba=[0.2, 0.5, 0.9, 0],
+        )  # compiled to collide (MuJoCo refuses to turn on a geom that was not); set_object turns it off
 
     zone = world.add_body(name=ZONE, mocap=True, pos=[0.2, 0, 0])
     zone.add_geom(

@@ -75,15 +75,26 @@ def rank_checkpoints(paths, episodes: int, seeds: int, first_seed: int, grasp_ty
     return df.sort_values("mean", ascending=False, kind="stable", ignore_index=True)
 
 
-def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_task: str = "trained"):
+def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_task: str = "trained",
+                 objects: list[str] | None = None):
     """The grasp world an evaluation measures in, changed in place: ``hand`` holds the training
     gripper's body at a deployed hand's (conf/hand_body/<hand>.yaml); ``start`` where episodes
     start (STARTS); ``grasp_task`` which grasps count: ``trained`` the skill's own task,
     ``paper`` the paper's (a grasp counts whenever held in its band), ``strict`` a side grasp
-    only if its pads closed in its band near the object's centre height."""
+    only if its pads closed in its band near the object's centre height; ``objects``: every
+    episode's object one of these deployment objects (conf/tabletop_objects/)."""
     from vdemo.envs.embodiment import fix_embodiment, load_hand_body
+    from vdemo.object_config import object_config
 
     check_probe_options(start, grasp_task)
+    for name in objects or []:
+        try:
+            object_config(name)
+        except ConfigError as error:
+            raise ConfigError(f"objects: {error}") from None
+    if objects and (cfg.task.name != "grasp" or grasp_task == "paper"):
+        raise ConfigError(f"objects={list(objects)} is for grasp skills outside the paper's world (its cylinders); "
+                          f"here task {cfg.task.name}, grasp_task={grasp_task}")
     if cfg.task.name != "grasp" and start != "trained":
         raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
     if cfg.task.name != "grasp" and grasp_task != "trained":
@@ -94,6 +105,7 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
             setattr(cfg.task, key, value)
         cfg.env.world.object_box_fraction = 0.0
         cfg.env.world.rim_fraction = 0.0
+        cfg.env.world.tabletop_fraction = 0.0
     elif grasp_task == "strict":
         cfg.task.type_at_closing = True
         if cfg.task.side_centre_offset is None:
@@ -102,6 +114,8 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
         fix_embodiment(cfg, body)
     if start != "trained":  # env.world.overhead_fraction
         cfg.env.world.overhead_fraction = 1.0 if start == "overhead" else 0.0
+    if objects:
+        cfg.env.world.tabletop_objects, cfg.env.world.tabletop_fraction = list(objects), 1.0
     return cfg
 
 

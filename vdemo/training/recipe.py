@@ -25,6 +25,7 @@ from omegaconf import OmegaConf
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, ConfigError, load_config, repo_path
+from vdemo.object_config import object_config
 from vdemo.recipe_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
@@ -167,6 +168,13 @@ def _check_probe(p, where: str) -> None:
             load_hand_body(p.hand)
         except Exception as error:  # noqa: BLE001 - a missing or bad hand file, named by the loader
             raise ConfigError(f"{where}.hand: {error}") from None
+    for name in p.objects or []:
+        try:
+            object_config(name)
+        except ConfigError as error:
+            raise ConfigError(f"{where}.objects: {error}") from None
+    if p.objects and p.grasp_task == "paper":
+        raise ConfigError(f"{where}.objects: the paper's world (grasp_task=paper) has its own cylinders")
 
 
 def fill(value: str, cfg, out: Path) -> str:
@@ -266,7 +274,8 @@ def _select(cfg, step: Step, out: Path, done: dict, stop_after):
     pick = lambda key, default: default if p is None or p[key] is None else p[key]  # noqa: E731
     episodes, seeds, first = pick("episodes", e.select_episodes), pick("seeds", e.select_seeds), pick("first_seed", e.select_first_seed)
     types = tuple(pick("grasp_types", e.select_grasp_types))
-    probe = None if p is None else {"hand": p.hand, "start": p.start, "grasp_task": p.grasp_task}
+    probe = None if p is None else {"hand": p.hand, "start": p.start, "grasp_task": p.grasp_task,
+                                    "objects": None if p.objects is None else list(p.objects)}
     run = Path(done[step.spec.select]["run"])
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + [run / FINAL]
     ranking = rank_checkpoints(paths, episodes, seeds, first, types, probe)
