@@ -234,6 +234,11 @@ def test_the_probe_config_holds_the_hand_the_start_and_the_task(make_cfg):
         probe_config(make_cfg("task=place"), grasp_task="strict")
     with pytest.raises(ConfigError, match="grasp_task=loose"):
         probe_config(make_cfg(), grasp_task="loose")
+    glass = probe_config(make_cfg(), objects=["wine_glass"])
+    assert glass.env.world.tabletop_objects == ["wine_glass"] and glass.env.world.tabletop_fraction == 1.0
+    validate(glass)
+    trained = ("env.world.tabletop_objects=[wine_glass]", "env.world.tabletop_fraction=0.3")
+    assert probe_config(make_cfg(*trained), grasp_task="paper").env.world.tabletop_fraction == 0.0
 
 
 def test_set_embodiment_fixes_draws_or_keeps_the_gripper_body(make_cfg):

@@ -186,6 +186,19 @@ def test_evaluate_holds_a_deployed_hands_body_and_the_strict_side_task(tmp_path)
     assert both.returncode != 0 and "give one" in both.stderr
 
 
+def test_evaluate_measures_on_deployment_objects(tmp_path):
+    ev = run("scripts/evaluate.py", "skill=grasp_and_lift", "objects=[wine_glass,water_bottle]", "types=[side]",
+             "episodes=2", "seeds=1", f"out={tmp_path / 'glass.json'}")
+    assert ev.returncode == 0, ev.stderr
+    assert "side:" in ev.stdout
+    for bad, message in (("objects=[wine_glas]", "objects: object 'wine_glas' is unknown"),
+                         ("objects=3", "objects=3: give a name or a list of names")):
+        out = run("scripts/evaluate.py", "skill=grasp_and_lift", bad, "episodes=1", "seeds=1")
+        assert out.returncode != 0 and message in out.stderr, (bad, out.stderr)
+    paper = run("scripts/evaluate.py", "skill=grasp_and_lift", "objects=[cube]", "grasp_task=paper")
+    assert paper.returncode != 0 and "the paper's world" in paper.stderr
+
+
 def test_make_grasp_states_from_a_packaged_skill(tmp_path):
     out = run("scripts/make_grasp_states.py", "n=2", "policy=skills/grasp_and_lift", f"out={tmp_path / 's'}")
     assert out.returncode == 0, out.stderr
