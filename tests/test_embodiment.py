@@ -25,7 +25,16 @@ def _body(physics):
             "depth_margin": m.geom_pos[palm, 2] - PALM_HALF[2] - PAD_CENTER_Z - m.geom_size[pad, 2],
             "pad_friction": m.geom_friction[pad, 0], "finger_force": m.actuator_forcerange[act, 1],
             "hand_mass": m.body_mass[ids["base"]], "weld_timeconst": m.eq_solref[ids["weld"], 0],
-            "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID, **_wrist(m, ids["wrist"])}
+            "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID, **_wrist(m, ids["wrist"]),
+            "finger_travel": _travel(m, ids)}
+
+
+def _travel(m, ids):
+    """How far the fingers open: both joints' limits and both servos' ranges agree."""
+    limits = {float(m.jnt_range[j, 1]) for j in ids["finger_joints"]} | {
+        float(m.actuator_ctrlrange[a, 1]) for a in ids["actuators"]}
+    assert len(limits) == 1, limits
+    return limits.pop()
 
 
 def _wrist(m, wrist):
@@ -293,3 +302,34 @@ def test_own_body_episodes_can_be_the_papers_world(make_cfg):
                  "env.world.own_body_papers_world=true")):
         with pytest.raises(ConfigError, match="env.world.own_body_papers_world=true is for task=grasp"):
             make_cfg(*bad)
+
+
+def test_the_fingers_opening_is_drawn_last_and_grips_what_only_it_fits(make_cfg):
+    """``env.embodiment.finger_travel``: the arms' hands open 80-85 mm, the training gripper
+    50 mm; a drawn opening leaves every other draw of the episode as it was."""
+    cfg = make_cfg("task=grasp", "env=embodiment")
+    wide = make_cfg("task=grasp", "env=embodiment", "env.embodiment.finger_travel=[0.025,0.045]")
+    for seed in range(4):
+        before, after = _body(_reset(cfg, seed).physics), _body(_reset(wide, seed).physics)
+        assert before["finger_travel"] == pytest.approx(0.025) and 0.025 <= after["finger_travel"] <= 0.045
+        assert {k: v for k, v in after.items() if k != "finger_travel"} == pytest.approx(
+            {k: v for k, v in before.items() if k != "finger_travel"})
+
+    def grip_wide_cylinder(travel: float):
+        body = _reset(make_cfg("task=grasp", "env=embodiment", f"env.embodiment.finger_travel=[{travel},{travel}]"), 0)
+        ph = body.physics
+        ph.set_object(0.03, 0.1, 0.3)  # 60 mm across
+        ph.set_object_pose([0.0, 0.0, 0.05], [1, 0, 0, 0])
+        ph.set_gripper_pose([0.0, 0.0, 0.08], [1, 0, 0, 0], ph.finger_travel())  # fingers down around its top
+        ph.forward()
+        open_contacts = ph.contact_summary()
+        ph.command_gripper(True)
+        for _ in range(100):
+            ph.step()
+        return open_contacts, ph.contact_summary()
+
+    opened, closed = grip_wide_cylinder(0.04)
+    assert opened["left_force"] == opened["right_force"] == 0.0  # it fits between the open fingers
+    assert closed["left_force"] > 1.0 and closed["right_force"] > 1.0
+    opened, _ = grip_wide_cylinder(0.025)
+    assert opened["left_force"] > 0.0 or opened["right_force"] > 0.0  # the training gripper's open pads are in it

@@ -1,6 +1,8 @@
 """Deployment objects in the training world (``env.world.tabletop_objects``): a solid of
 revolution as stacked cylinders with the deployed object's mass distribution."""
 
+from itertools import pairwise
+
 import mujoco
 import numpy as np
 import pytest
@@ -26,7 +28,7 @@ def test_a_solid_of_revolution_matches_a_fresh_compile():
                                 object_friction=0.6, zone_radius=0.03, pad_friction=1.0, finger_kp=100.0,
                                 finger_force=20.0, finger_timeconst=0.02, impratio=10.0, pieces=pieces)
     height, volumes = BOTTLE[-1][0], piece_volumes(BOTTLE)
-    for i, ((z0, r0), (z1, r1)) in enumerate(zip(BOTTLE, BOTTLE[1:])):
+    for i, ((z0, r0), (z1, r1)) in enumerate(pairwise(BOTTLE)):
         g = spec.geom(OBJECT_GEOM if i == 0 else f"{OBJECT_PIECE}{i}")
         g.size, g.pos = [(r0 + r1) / 2, (z1 - z0) / 2, 0], [0, 0, (z0 + z1) / 2 - height / 2]
         g.mass = 0.8 * volumes[i] / sum(volumes)

@@ -21,6 +21,7 @@ GRASP_TYPES = ("top", "side")
 # env keys that say what an observation holds: a policy is run with its own training config's
 OBSERVATION_KEYS = ("velocity", "observe_hand")
 HAND_BODIES = "conf/hand_body"  # <name>.yaml: a deployed hand's body, one value per Embodiment field
+OBJECT_DIR = CONF_DIR / "tabletop_objects"  # <name>.yaml: a deployment object (vdemo/object_config.py)
 UPDATE_DTYPES = ("auto", "float32", "bfloat16")
 VELOCITIES = ("instantaneous", "decision_mean")  # vdemo/envs/velocity.py
 
@@ -144,6 +145,9 @@ class EmbodimentConfig:
     # to 0.16 m behind the pads, the Gen3's 0.04-0.075 m to 0.18 m (docs/results.md)
     wrist_radius: list[float] = field(default_factory=lambda: [0.0, 0.0])
     wrist_length: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # how far each finger opens (m): the training gripper's Hand-E 0.025 (50 mm), the Panda's
+    # hand 0.04 (80 mm), the 2F-85 0.0425 (85 mm); a glass's bowl (64-80 mm) fits only the arms'
+    finger_travel: list[float] = field(default_factory=lambda: [0.025, 0.025])
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
     # share of episodes with the training gripper's own body, not drawn: a fine-tune that
     # saw only drawn bodies lost success on the training gripper (docs/results.md)
@@ -528,15 +532,14 @@ def _grasp_types(cfg: DictConfig, key: str):
 
 
 def _tabletop_objects(cfg) -> None:
-    from vdemo.object_config import object_config  # it reads the conf folder this module names
-
+    """The names exist; each file's own keys are checked when the world loads it."""
     w = cfg.env.world
     _range(cfg, "env.world.tabletop_fraction", 0.0, 1.0)
+    known = sorted(p.stem for p in OBJECT_DIR.glob("*.yaml"))
     for name in w.tabletop_objects:
-        try:
-            object_config(name)
-        except ConfigError as error:
-            raise ConfigError(f"env.world.tabletop_objects: {error}") from None
+        if name not in known:
+            raise ConfigError(f"env.world.tabletop_objects: object {name!r} is unknown: no {OBJECT_DIR / name}.yaml; "
+                              f"choose one of {known}")
     if w.tabletop_fraction > 0 and not w.tabletop_objects:
         raise ConfigError(f"env.world.tabletop_fraction={w.tabletop_fraction} draws from env.world.tabletop_objects, "
                           "which is empty: name objects of conf/tabletop_objects/")
@@ -554,6 +557,7 @@ def _embodiment(cfg: DictConfig) -> None:
         _interval(cfg, f"{key}.{name}", lo, hi)
     _interval(cfg, f"{key}.wrist_radius", 0.0, 0.1)
     _interval(cfg, f"{key}.wrist_length", 0.0, 0.2)
+    _interval(cfg, f"{key}.finger_travel", 0.01, 0.06)
     e = cfg.env.embodiment
     if (e.wrist_radius[0] > 0) != (e.wrist_length[0] > 0) or (e.wrist_radius[1] > 0) != (e.wrist_length[1] > 0):
         raise ConfigError(f"{key}.wrist_radius={list(e.wrist_radius)} and {key}.wrist_length={list(e.wrist_length)}: "

@@ -19,10 +19,9 @@ import numpy as np
 from omegaconf import MISSING, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from vdemo.config import CONF_DIR, ConfigError
+from vdemo.config import OBJECT_DIR, ConfigError  # OBJECT_DIR: not a Hydra group, so `object=` stays a plain key
 
 SHAPES = ("cylinder", "box", "revolution")
-OBJECT_DIR = CONF_DIR / "tabletop_objects"  # not a Hydra group, so `object=` stays a plain key
 
 
 @dataclass

@@ -19,3 +19,5 @@ weld_timeconst: 0.01
 point_pads: true
 wrist_radius: 0.08
 wrist_length: 0.2
+# the fingers open 85 mm (Robotiq's stroke), 0.0425 m each
+finger_travel: 0.0425

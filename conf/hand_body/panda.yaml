@@ -20,3 +20,5 @@ weld_timeconst: 0.01
 point_pads: false
 wrist_radius: 0.044
 wrist_length: 0.06
+# the fingers open 0.04 m each (Menagerie's finger joints 0-0.04: 80 mm)
+finger_travel: 0.04

@@ -18,3 +18,5 @@ weld_timeconst: 0.01
 point_pads: true
 wrist_radius: 0.06
 wrist_length: 0.05
+# the fingers open 85 mm (Robotiq's stroke), 0.0425 m each
+finger_travel: 0.0425

@@ -5,8 +5,8 @@ lowered the hand while still turning it and landed on the object, with its 17 mm
 closed off centre, and without the servo feed-forward the arms trailed their targets 2-4x
 further than the training gripper; with it they are stiffer than its soft weld, which stops
 on an object's top where an arm does not (docs/results.md). Drawing pad size and contact
-model, the palm behind the fingers, friction, grip force, hand mass and the weld's time
-constant from ranges that cover the deployed hands makes the skill carry the transfer
+model, the palm behind the fingers, friction, grip force, hand mass, the fingers' opening and
+the weld's time constant from ranges that cover the deployed hands makes the skill carry the transfer
 instead of runtime rules.
 
 The draw writes the compiled model's arrays (sizes, positions, bounding volumes, types,
@@ -25,7 +25,7 @@ from omegaconf import OmegaConf
 
 from vdemo.config import HAND_BODIES, ConfigError, repo_path
 from vdemo.envs.observations import HAND_DESCRIPTOR
-from vdemo.robots.floating_gripper import PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE
+from vdemo.robots.floating_gripper import FINGER_TRAVEL, PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE
 
 WRIST = ("wrist_radius", "wrist_length")
 
@@ -44,6 +44,7 @@ class Embodiment:
     point_pads: bool
     wrist_radius: float = 0.0  # a wrist behind the palm (0: none)
     wrist_length: float = 0.0
+    finger_travel: float = FINGER_TRAVEL  # how far each finger opens (not observed: the grip is open or closed)
 
     @property
     def usable_depth(self) -> float:
@@ -74,10 +75,12 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
     e = cfg.env.embodiment
     drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment)
-             if f.name not in ("point_pads", *WRIST)}
+             if f.name not in ("point_pads", *WRIST, "finger_travel")}
     point = bool(random.uniform() < e.point_pad_fraction)
     if e.wrist_radius[1] > 0:  # drawn last and only when asked: the other draws keep their seeds
         drawn.update({f: float(random.uniform(*getattr(e, f))) for f in WRIST})
+    low, high = e.finger_travel  # likewise: a fixed opening takes no draw
+    drawn["finger_travel"] = float(low if low == high else random.uniform(low, high))
     return Embodiment(**drawn, point_pads=point)
 
 
@@ -131,7 +134,8 @@ def read_embodiment(physics) -> Embodiment:
         pad_friction=float(m.geom_friction[pad, 0]),
         finger_force=float(m.actuator_forcerange[ids["actuators"][0], 1]),
         hand_mass=float(m.body_mass[ids["base"]]), weld_timeconst=float(m.eq_solref[ids["weld"], 0]),
-        point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID), **_wrist_of(m, ids["wrist"]))
+        point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID), **_wrist_of(m, ids["wrist"]),
+        finger_travel=physics.finger_travel())
 
 
 def _wrist_of(m, wrist: int) -> dict:
@@ -160,6 +164,9 @@ def apply_embodiment(physics, e: Embodiment) -> None:
     _apply_wrist(m, ids["wrist"], e, palm_top=m.geom_pos[palm, 2] + PALM_HALF[2])
     for a in ids["actuators"]:
         m.actuator_forcerange[a] = [-e.finger_force, e.finger_force]
+        m.actuator_ctrlrange[a] = [0.0, e.finger_travel]
+    for joint in ids["finger_joints"]:
+        m.jnt_range[joint] = [0.0, e.finger_travel]
     base = ids["base"]
     m.body_inertia[base] *= e.hand_mass / m.body_mass[base]
     m.body_mass[base] = e.hand_mass

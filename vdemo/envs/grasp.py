@@ -31,7 +31,6 @@ from vdemo.envs.base_task import GripperTask
 from vdemo.envs.observations import GRASP_LAYOUT, lifted, observation_fields
 from vdemo.envs.scene import RIM_HALF_THICKNESS
 from vdemo.object_config import sample_object
-from vdemo.robots.floating_gripper import FINGER_TRAVEL
 
 DOWN = np.array([0.0, 0.0, -1.0])
 
@@ -85,7 +84,7 @@ class GraspTask(GripperTask):
         spawn = self.sample_gripper_position(min_height=height + w.spawn_clearance)
         if not papers and w.overhead_fraction > 0 and self.random.uniform() < w.overhead_fraction:
             spawn = self._overhead_start(xy, height)
-        self.start_episode(physics, spawn, [1, 0, 0, 0], FINGER_TRAVEL)
+        self.start_episode(physics, spawn, [1, 0, 0, 0], physics.finger_travel())
         physics.set_zone([0.0, 0.0, -1.0])  # no target zone in this task: out of sight
         self.start_height = height / 2
         self.g_signal = self.grasped = False

@@ -20,7 +20,7 @@ from dm_control.mujoco import Physics
 from vdemo import geometry as geo
 from vdemo.envs.scene import OBJECT, OBJECT_GEOM, OBJECT_PIECE, PARKED, RIM, RIM_GEOM, TABLE_GEOM, ZONE
 from vdemo.object_config import piece_volumes
-from vdemo.robots.floating_gripper import FINGER_TRAVEL, NAMES, PAD_CENTER_Z
+from vdemo.robots.floating_gripper import NAMES, PAD_CENTER_Z
 
 
 class TrainingPhysics(Physics):
@@ -51,6 +51,8 @@ class TrainingPhysics(Physics):
                 gripper_geom_set=frozenset(gripper_geoms),
                 base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),
                 fingers_qpos=(jnt(NAMES.left_joint), jnt(NAMES.right_joint)),
+                finger_joints=tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+                                    for n in (NAMES.left_joint, NAMES.right_joint)),
                 actuators=tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in NAMES.actuators),
             )
         return self._id_cache
@@ -218,12 +220,17 @@ class TrainingPhysics(Physics):
         self.data.ptr.mocap_pos[m] = ee_pos
         self.data.ptr.mocap_quat[m] = quat
 
+    def finger_travel(self) -> float:
+        """How far each finger opens: the servo's range (the embodiment draw sets it)."""
+        return float(self.model.ptr.actuator_ctrlrange[self._ids()["actuators"][0], 1])
+
     def command_gripper(self, close: bool) -> None:
+        travel = self.finger_travel()
         for act in self._ids()["actuators"]:
-            self.data.ptr.ctrl[act] = 0.0 if close else FINGER_TRAVEL
+            self.data.ptr.ctrl[act] = 0.0 if close else travel
 
     def is_closing(self) -> bool:
-        return bool(self.data.ptr.ctrl[self._ids()["actuators"][0]] < 0.5 * FINGER_TRAVEL)
+        return bool(self.data.ptr.ctrl[self._ids()["actuators"][0]] < 0.5 * self.finger_travel())
 
     # ---- contacts -----------------------------------------------------------------
     def contact_summary(self) -> dict:
