@@ -84,17 +84,9 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     only if its pads closed in its band near the object's centre height; ``objects``: every
     episode's object one of these deployment objects (conf/tabletop_objects/)."""
     from vdemo.envs.embodiment import fix_embodiment, load_hand_body
-    from vdemo.object_config import object_config
-
-    check_probe_options(start, grasp_task)
-    for name in objects or []:
-        try:
-            object_config(name)
-        except ConfigError as error:
-            raise ConfigError(f"objects: {error}") from None
-    if objects and (cfg.task.name != "grasp" or grasp_task == "paper"):
-        raise ConfigError(f"objects={list(objects)} is for grasp skills outside the paper's world (its cylinders); "
-                          f"here task {cfg.task.name}, grasp_task={grasp_task}")
+    check_probe_options(start, grasp_task, objects=objects)
+    if objects and cfg.task.name != "grasp":
+        raise ConfigError(f"objects={list(objects)} is for grasp skills, not {cfg.task.name}")
     if cfg.task.name != "grasp" and start != "trained":
         raise ConfigError(f"start={start}: only grasp skills choose their start, not {cfg.task.name}")
     if cfg.task.name != "grasp" and grasp_task != "trained":
@@ -119,9 +111,18 @@ def probe_config(cfg, *, hand: str | None = None, start: str = "trained", grasp_
     return cfg
 
 
-def check_probe_options(start: str, grasp_task: str, embodiment: str = "trained") -> None:
-    """``probe_config``'s ``start`` and ``grasp_task`` and ``set_embodiment``'s choice are known
-    ones (also before any work: recipes)."""
+def check_probe_options(start: str, grasp_task: str, embodiment: str = "trained", objects=None) -> None:
+    """``probe_config``'s ``start``, ``grasp_task`` and ``objects`` and ``set_embodiment``'s
+    choice are known ones (also before any work: recipes)."""
+    from vdemo.object_config import object_config
+
+    for name in objects or []:
+        try:
+            object_config(name)
+        except ConfigError as error:
+            raise ConfigError(f"objects: {error}") from None
+    if objects and grasp_task == "paper":
+        raise ConfigError(f"objects={list(objects)}: the paper's world (grasp_task=paper) has its own cylinders")
     if start not in STARTS:
         raise ConfigError(f"start={start}: choose one of {', '.join(STARTS)}")
     if grasp_task not in GRASP_TASKS:

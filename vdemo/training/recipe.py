@@ -25,7 +25,6 @@ from omegaconf import OmegaConf
 
 from vdemo import storage
 from vdemo.config import GRASP_TYPES, OBSERVATION_KEYS, ConfigError, load_config, repo_path
-from vdemo.object_config import object_config
 from vdemo.recipe_config import STEP_KINDS
 from vdemo.skills.repository import SPEC
 from vdemo.training.run_folder import CHECKPOINT, FINAL, SNAPSHOT
@@ -154,7 +153,7 @@ def _check_probe(p, where: str) -> None:
     from vdemo.training.evaluate import check_probe_options
 
     try:
-        check_probe_options(p.start, p.grasp_task)
+        check_probe_options(p.start, p.grasp_task, objects=p.objects)
     except ConfigError as error:
         raise ConfigError(f"{where}.{error}") from None
     for t in p.grasp_types or []:
@@ -168,13 +167,6 @@ def _check_probe(p, where: str) -> None:
             load_hand_body(p.hand)
         except Exception as error:  # noqa: BLE001 - a missing or bad hand file, named by the loader
             raise ConfigError(f"{where}.hand: {error}") from None
-    for name in p.objects or []:
-        try:
-            object_config(name)
-        except ConfigError as error:
-            raise ConfigError(f"{where}.objects: {error}") from None
-    if p.objects and p.grasp_task == "paper":
-        raise ConfigError(f"{where}.objects: the paper's world (grasp_task=paper) has its own cylinders")
 
 
 def fill(value: str, cfg, out: Path) -> str:
