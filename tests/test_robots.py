@@ -35,7 +35,7 @@ def drive(robot, model, data, pos, decisions=120, step=0.01):
         gap = np.asarray(pos) - target
         target = target + gap * min(1.0, step / max(np.linalg.norm(gap), 1e-9))
         robot.solve_ik(target, down, 0.05)
-        mujoco.mj_step(model, data, 25)
+        robot.step(25)
     return float(np.linalg.norm(robot.site_pose()[0] - pos))
 
 
@@ -62,7 +62,7 @@ def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
     assert robot.pad_contacts(geoms) == (False, False)  # open: the fingers clear it
     robot.command_gripper(True)
     for _ in range(30):
-        mujoco.mj_step(model, data, 25)
+        robot.step(25)
     assert robot.pad_contacts(geoms) == (True, True) and robot.gripper_commanded_closed()
     drive(robot, model, data, np.array([0.55, 0.0, z0 + 0.1]) + offset, decisions=60)
     assert data.xpos[body][2] - z0 > 0.08 and robot.pad_contacts(geoms) == (True, True)  # held, lifted
@@ -100,7 +100,7 @@ def _pinch_depth(rcfg, depth: float) -> float:
     data.qpos[adr:adr + 7] = [*(middle - depth * a), *q]
     mujoco.mj_forward(model, data)
     robot.command_gripper(True)
-    mujoco.mj_step(model, data, 1500)
+    robot.step(1500)
     return float(-(data.xpos[model.body("target").id] - middle) @ a)
 
 
@@ -130,6 +130,7 @@ def test_one_ik_solve_moves_no_joint_faster_than_the_velocity_limit():
     ({"finger_pads": [{"body": "left_pad"}]}, r"robot\.finger_pads must name"),
     ({"finger_pads": [{"body": "a"}, {"body": "b"}]}, r"robot\.finger_pads\.0: give one"),
     ({"closing_axis": [0, 0, 0]}, r"robot\.closing_axis"),
+    ({"gripper_stroke_time": 0.0}, r"robot\.gripper_stroke_time=0\.0 must be > 0"),
 ])
 def test_robot_values_that_cannot_work_fail_before_any_model_loads(edit, match):
     with pytest.raises(ConfigError, match=match):
@@ -226,3 +227,31 @@ def test_the_servo_feed_forward_keeps_the_pandas_hand_on_a_moving_target():
     assert all(off[a][0] > 0.005 for a in off)  # the servo's lag, (kd + damping) / kp x 0.1 m/s
     assert all(trail - ik < 0.001 for trail, ik in on.values())  # what is left is the IK's own
     assert all(on[a][0] < off[a][0] for a in on)
+
+
+def _pad_gap(robot, data) -> float:
+    left, right = (np.mean([data.geom_xpos[g] for g in pads], axis=0) for pads in (robot.ids.left_pads, robot.ids.right_pads))
+    return float(np.linalg.norm(left - right))
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_each_robots_fingers_close_at_its_hands_speed_not_menageries_snap(name):
+    """``gripper_stroke_time``: open to closed takes the real hand's time (bug: Menagerie's
+    servos shut the fingers at 0.6-1.7 m/s, and the skills let go of what they had grasped)."""
+    def closing_speeds(rcfg):
+        robot, model, data = scene(rcfg)
+        robot.step(100)
+        robot.command_gripper(True)
+        gaps = [_pad_gap(robot, data)]
+        for _ in range(60):  # 1.5 s in 25 ms steps
+            robot.step(round(0.025 / model.opt.timestep))
+            gaps.append(_pad_gap(robot, data))
+        assert robot.gripper_commanded_closed()
+        return -np.diff(gaps) / 0.025, gaps
+    rcfg = compose_robot_config(name)
+    speeds, gaps = closing_speeds(rcfg)
+    top = (gaps[0] - gaps[-1]) / rcfg.gripper_stroke_time  # the stroke at the hand's speed
+    assert top < 0.16 and speeds.max() < 1.5 * top  # m/s of opening: the datasheets' 0.1 and 0.15
+    assert gaps[-1] < gaps[0] - 0.05  # and it does close
+    snapped, _ = closing_speeds(OmegaConf.merge(rcfg, {"gripper_stroke_time": None}))
+    assert snapped.max() > 3 * speeds.max()

@@ -85,6 +85,9 @@ class RobotConfig:
     gripper_gain: float | None = None  # gainprm[0] override (None: the model's)
     gripper_bias: list[float] | None = None  # biasprm[:3] override
     gripper_force_range: list[float] | None = None  # forcerange override
+    # seconds from fully open to closed at the hand's top speed: the command slews across its
+    # range in that time, as a real hand's fingers move (None: at once, as Menagerie's servo)
+    gripper_stroke_time: float | None = None
     arm_joints: list[str] = MISSING
     arm_actuators: list[str] = MISSING
     home_key: str = MISSING
@@ -127,6 +130,8 @@ def validate_robot(rcfg: DictConfig, key: str = "robot") -> None:
         raise ConfigError(f"{k('max_joint_velocity')}={rcfg.max_joint_velocity} must be > 0")
     if rcfg.gripper_open == rcfg.gripper_closed:
         raise ConfigError(f"{k('gripper_open')} and {k('gripper_closed')} must differ")
+    if rcfg.gripper_stroke_time is not None and rcfg.gripper_stroke_time <= 0:
+        raise ConfigError(f"{k('gripper_stroke_time')}={rcfg.gripper_stroke_time} must be > 0 (or null: at once)")
     a = rcfg.actuation
     if a.kind not in ACTUATION_KINDS:
         raise ConfigError(f"{k('actuation.kind')}={a.kind!r}: choose one of {ACTUATION_KINDS}")

@@ -22,6 +22,9 @@ gripper_closed: 255.0
 # Menagerie's force range (+-5) gives ~45 N per pad and a held 1 kg cylinder slides out;
 # the real 2F-85 grips with 20-235 N. +-12 gives ~110 N per pad.
 gripper_force_range: [-12.0, 12.0]
+# the 2F-85 closes at 20-150 mm/s (Robotiq's datasheet) over its 85 mm stroke; Menagerie's
+# servo at 0.6 m/s
+gripper_stroke_time: 0.57
 arm_joints: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6, joint_7]
 arm_actuators: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6, joint_7]
 home_key: home                # the arm's key; attach appends the gripper's joints at 0 (open)

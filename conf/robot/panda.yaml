@@ -20,6 +20,9 @@ gripper_closed: 0.0
 # Menagerie's hand squeezes with ~2 N at 4 cm; a real Franka hand holds 70 N: stiffer servo
 gripper_gain: 0.549           # gainprm[0]: 0.04 m * 3500 / 255
 gripper_bias: [0.0, -3500.0, -100.0]
+# the Franka Hand's fingers move at up to 0.1 m/s of opening (libfranka's limit) over its 80 mm;
+# Menagerie's servo, stiffened, snaps them shut at 1.7 m/s
+gripper_stroke_time: 0.8
 arm_joints: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
 arm_actuators: [actuator1, actuator2, actuator3, actuator4, actuator5, actuator6, actuator7]
 home_key: home

@@ -18,6 +18,9 @@ gripper_actuator: fingers_actuator
 gripper_open: 0.0
 gripper_closed: 255.0
 gripper_force_range: [-12.0, 12.0]  # as for gen3_2f85: the real hand's force, not Menagerie's +-5
+# the 2F-85 closes at 20-150 mm/s (Robotiq's datasheet) over its 85 mm stroke; Menagerie's
+# servo at 0.6 m/s
+gripper_stroke_time: 0.57
 arm_joints: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
 arm_actuators: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]
 home_key: home

@@ -224,6 +224,11 @@ class Robot:
                                     [-np.inf, np.inf])
         self.velocity_feedforward = False
         self._q_from = None  # the servo targets before the last IK solve
+        # the gripper's command moves at most this far a physics step (``gripper_stroke_time``)
+        stroke = rcfg.gripper_stroke_time
+        self._grip_goal = None
+        self._grip_rate = (abs(rcfg.gripper_open - rcfg.gripper_closed) * model.opt.timestep / stroke
+                           if stroke is not None else None)
         self._R_body_train = body_train_rotation(rcfg)
         self.hand_half_extents, self.tip_reach = hand_extents(rcfg, self.ik_model)
         # what a skill that observes the hand sees (env.observe_hand); None: no such skill runs
@@ -255,6 +260,7 @@ class Robot:
         self.data.qvel[self.ids.arm_dofs] = 0.0
         self.data.ctrl[self.ids.arm_actuators] = key_q[self.ids.arm_qpos]
         self.command_gripper(False)
+        self.data.ctrl[self.ids.gripper_actuator] = self._grip_goal  # home: open already
         mujoco.mj_forward(self.model, self.data)
         self.q_target = self.data.qpos[self.ids.arm_qpos].copy()
         self._q_from = None
@@ -313,11 +319,21 @@ class Robot:
     # ---- commands --------------------------------------------------------------------
     def gripper_commanded_closed(self) -> bool:
         """Whether the gripper's last command was the closed one."""
-        ctrl = self.data.ctrl[self.ids.gripper_actuator]
-        return bool(abs(ctrl - self.cfg.gripper_closed) < abs(ctrl - self.cfg.gripper_open))
+        return self._grip_goal == self.cfg.gripper_closed
 
     def command_gripper(self, close: bool) -> None:
-        self.data.ctrl[self.ids.gripper_actuator] = self.cfg.gripper_closed if close else self.cfg.gripper_open
+        """Open or close; with ``gripper_stroke_time`` the servo's setpoint then slews there in
+        ``step``: Menagerie's servos snap the fingers shut at 0.6-1.7 m/s where the real hands
+        top out at 0.1-0.15 m/s, and the slam made the skills let go of what they had just
+        grasped (docs/results.md, "How fast the hands close")."""
+        self._grip_goal = float(self.cfg.gripper_closed if close else self.cfg.gripper_open)
+        if self._grip_rate is None:
+            self.data.ctrl[self.ids.gripper_actuator] = self._grip_goal
+
+    def _slew_gripper(self) -> None:
+        g = self.ids.gripper_actuator
+        gap = self._grip_goal - self.data.ctrl[g]
+        self.data.ctrl[g] = self._grip_goal if abs(gap) <= self._grip_rate else self.data.ctrl[g] + np.sign(gap) * self._grip_rate
 
     def _ik_start(self) -> np.ndarray:
         """The IK's joints for its next solve: the last targets (the servos' setpoints)."""
@@ -404,17 +420,25 @@ class Robot:
         """Advance the physics one decision. With ``velocity_feedforward`` the servo setpoints
         move from the last targets to the new ones across the decision, each led by its
         servo's lag times the targets' velocity: a setpoint that jumped, led, at the decision
-        start swung the hand at 10 m/s^2 and threw a held cylinder out of the 2F-85."""
-        if not self.velocity_feedforward or self._q_from is None:
+        start swung the hand at 10 m/s^2 and threw a held cylinder out of the 2F-85. With
+        ``gripper_stroke_time`` the gripper's setpoint moves toward its command each physics step."""
+        lead = self.velocity_feedforward and self._q_from is not None
+        slew = self._grip_rate is not None and self.data.ctrl[self.ids.gripper_actuator] != self._grip_goal
+        if not lead and not slew:
             mujoco.mj_step(self.model, self.data, substeps)
             return
-        q0, q1 = self._q_from, self.q_target
-        lead = self._servo_lead * (q1 - q0) / (substeps * self.model.opt.timestep)
-        lo, hi = self._ctrl_range.T
+        if lead:
+            q0, q1 = self._q_from, self.q_target
+            ahead = self._servo_lead * (q1 - q0) / (substeps * self.model.opt.timestep)
+            lo, hi = self._ctrl_range.T
         for i in range(substeps):
-            self.data.ctrl[self.ids.arm_actuators] = np.clip(q0 + (i + 1) / substeps * (q1 - q0) + lead, lo, hi)
+            if lead:
+                self.data.ctrl[self.ids.arm_actuators] = np.clip(q0 + (i + 1) / substeps * (q1 - q0) + ahead, lo, hi)
+            if slew:
+                self._slew_gripper()
             mujoco.mj_step(self.model, self.data)
-        self._q_from = q1.copy()
+        if lead:
+            self._q_from = q1.copy()
 
 
 def subtree(model: mujoco.MjModel, body: int) -> set[int]:
