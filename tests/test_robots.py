@@ -66,6 +66,9 @@ def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
     assert robot.pad_contacts(geoms) == (True, True) and robot.gripper_commanded_closed()
     drive(robot, model, data, np.array([0.55, 0.0, z0 + 0.1]) + offset, decisions=60)
     assert data.xpos[body][2] - z0 > 0.08 and robot.pad_contacts(geoms) == (True, True)  # held, lifted
+    robot.command_gripper(False)  # the fingers leave it at once (bug: the slewed setpoint, left
+    robot.step(50)  # past the held object, kept squeezing it for 0.7 s of the 0.5 s release)
+    assert robot.pad_contacts(geoms) == (False, False)
 
 
 @pytest.mark.parametrize("edit, match", [

@@ -259,6 +259,7 @@ class Robot:
         self.data.qpos[self.ids.arm_qpos] = key_q[self.ids.arm_qpos]
         self.data.qvel[self.ids.arm_dofs] = 0.0
         self.data.ctrl[self.ids.arm_actuators] = key_q[self.ids.arm_qpos]
+        self._grip_goal = None
         self.command_gripper(False)
         self.data.ctrl[self.ids.gripper_actuator] = self._grip_goal  # home: open already
         mujoco.mj_forward(self.model, self.data)
@@ -326,9 +327,21 @@ class Robot:
         ``step``: Menagerie's servos snap the fingers shut at 0.6-1.7 m/s where the real hands
         top out at 0.1-0.15 m/s, and the slam made the skills let go of what they had just
         grasped (docs/results.md, "How fast the hands close")."""
-        self._grip_goal = float(self.cfg.gripper_closed if close else self.cfg.gripper_open)
+        goal = float(self.cfg.gripper_closed if close else self.cfg.gripper_open)
+        g = self.ids.gripper_actuator
         if self._grip_rate is None:
-            self.data.ctrl[self.ids.gripper_actuator] = self._grip_goal
+            self.data.ctrl[g] = goal
+        elif goal != self._grip_goal:  # from where the fingers are: a setpoint left past a held
+            self.data.ctrl[g] = self._servo_rest_command()  # object would hold it while opening
+        self._grip_goal = goal
+
+    def _servo_rest_command(self) -> float:
+        """The gripper command at which its position servo pushes no force where its fingers
+        are now (gain x ctrl + bias0 + bias1 x length = 0), within the command's range."""
+        g, m = self.ids.gripper_actuator, self.model
+        ctrl = -(m.actuator_biasprm[g, 0] + m.actuator_biasprm[g, 1] * self.data.actuator_length[g]) / m.actuator_gainprm[g, 0]
+        lo, hi = sorted((self.cfg.gripper_open, self.cfg.gripper_closed))
+        return float(np.clip(ctrl, lo, hi))
 
     def _slew_gripper(self) -> None:
         g = self.ids.gripper_actuator
