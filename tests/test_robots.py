@@ -64,6 +64,7 @@ def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
     for _ in range(30):
         robot.step(25)
     assert robot.pad_contacts(geoms) == (True, True) and robot.gripper_commanded_closed()
+    assert data.ctrl[robot.ids.gripper_actuator] == rcfg.gripper_closed  # squeezing with the hand's force
     drive(robot, model, data, np.array([0.55, 0.0, z0 + 0.1]) + offset, decisions=60)
     assert data.xpos[body][2] - z0 > 0.08 and robot.pad_contacts(geoms) == (True, True)  # held, lifted
     robot.command_gripper(False)  # the fingers leave it at once (bug: the slewed setpoint, left

@@ -227,6 +227,7 @@ class Robot:
         # the gripper's command moves at most this far a physics step (``gripper_stroke_time``)
         stroke = rcfg.gripper_stroke_time
         self._grip_goal = None
+        self._pad_arrays = (np.array(sorted(self.ids.left_pads)), np.array(sorted(self.ids.right_pads)))
         self._grip_rate = (abs(rcfg.gripper_open - rcfg.gripper_closed) * model.opt.timestep / stroke
                            if stroke is not None else None)
         self._R_body_train = body_train_rotation(rcfg)
@@ -335,6 +336,11 @@ class Robot:
             self.data.ctrl[g] = self._servo_rest_command()  # object would hold it while opening
         self._grip_goal = goal
 
+    def _both_pads_touch(self) -> bool:
+        n = self.data.ncon
+        touching = np.concatenate([self.data.contact.geom1[:n], self.data.contact.geom2[:n]])
+        return bool(np.isin(self._pad_arrays[0], touching).any() and np.isin(self._pad_arrays[1], touching).any())
+
     def _servo_rest_command(self) -> float:
         """The gripper command at which its position servo pushes no force where its fingers
         are now (gain x ctrl + bias0 + bias1 x length = 0), within the command's range."""
@@ -344,7 +350,14 @@ class Robot:
         return float(np.clip(ctrl, lo, hi))
 
     def _slew_gripper(self) -> None:
+        """The setpoint one physics step on; closing, once both pads touch something it goes
+        to the closed command, so the hand squeezes with its force at contact as the real
+        hands' grasp commands do (slewed past contact, a stem-held glass turned in the
+        still-weak grip as the skill lifted it: side glass 100 -> 50 %)."""
         g = self.ids.gripper_actuator
+        if self._grip_goal == self.cfg.gripper_closed and self._both_pads_touch():
+            self.data.ctrl[g] = self._grip_goal
+            return
         gap = self._grip_goal - self.data.ctrl[g]
         self.data.ctrl[g] = self._grip_goal if abs(gap) <= self._grip_rate else self.data.ctrl[g] + np.sign(gap) * self._grip_rate
 
