@@ -246,11 +246,12 @@ def test_each_robots_fingers_close_at_its_hands_speed_not_menageries_snap(name):
         robot, model, data = scene(rcfg)
         robot.step(100)
         robot.command_gripper(True)
+        assert robot.gripper_moving() == (rcfg.gripper_stroke_time is not None)  # what the runtime waits on
         gaps = [_pad_gap(robot, data)]
         for _ in range(60):  # 1.5 s in 25 ms steps
             robot.step(round(0.025 / model.opt.timestep))
             gaps.append(_pad_gap(robot, data))
-        assert robot.gripper_commanded_closed()
+        assert robot.gripper_commanded_closed() and not robot.gripper_moving()
         return -np.diff(gaps) / 0.025, gaps
     rcfg = compose_robot_config(name)
     speeds, gaps = closing_speeds(rcfg)

@@ -349,6 +349,10 @@ class Robot:
         lo, hi = sorted((self.cfg.gripper_open, self.cfg.gripper_closed))
         return float(np.clip(ctrl, lo, hi))
 
+    def gripper_moving(self) -> bool:
+        """Whether the gripper's setpoint is still on its way to the last command."""
+        return self._grip_rate is not None and self.data.ctrl[self.ids.gripper_actuator] != self._grip_goal
+
     def _slew_gripper(self) -> None:
         """The setpoint one physics step on; closing, once both pads touch something it goes
         to the closed command, so the hand squeezes with its force at contact as the real
@@ -449,7 +453,7 @@ class Robot:
         start swung the hand at 10 m/s^2 and threw a held cylinder out of the 2F-85. With
         ``gripper_stroke_time`` the gripper's setpoint moves toward its command each physics step."""
         lead = self.velocity_feedforward and self._q_from is not None
-        slew = self._grip_rate is not None and self.data.ctrl[self.ids.gripper_actuator] != self._grip_goal
+        slew = self.gripper_moving()
         if not lead and not slew:
             mujoco.mj_step(self.model, self.data, substeps)
             return

@@ -39,6 +39,8 @@ from vdemo.planning.logic import format_atom, substitute
 from vdemo.planning.planner import NoPlan, Planner, PlanningError, Problem
 from vdemo.skills.repository import scene_reach
 
+MAX_GRIP_DECISIONS = 40  # 2 s: longer than any hand's stroke
+
 
 class ExecutionError(RuntimeError):
     """A plan step names an operator that the runtime cannot run."""
@@ -116,6 +118,15 @@ class Runtime:
         self.robot.step(max(1, round(self.control_timestep / self.model.opt.timestep)))
         if self.on_step is not None:
             self.on_step(self)
+
+    def _grip(self, close: bool) -> None:
+        """Open or close the hand and wait ``release.decisions``, longer while its fingers still
+        move (a real hand's stroke takes 0.6-0.8 s, ``robot.gripper_stroke_time``)."""
+        self.robot.command_gripper(close)
+        for i in range(MAX_GRIP_DECISIONS):
+            if i >= self.cfg.release.decisions and not self.robot.gripper_moving():
+                break
+            self._decide()
 
     def _hand_quat(self) -> np.ndarray:
         """The end-effector body's current orientation (moves that keep it)."""
@@ -538,9 +549,7 @@ class Runtime:
         spec, trained = self.objects[obj], self.trained(op)
         task = trained.task
         zone = np.array([*self.locations[loc2], 0.0])
-        self.robot.command_gripper(True)  # the skill trained with the hand closed from the start
-        for _ in range(self.cfg.release.decisions):
-            self._decide()
+        self._grip(True)  # the skill trained with the hand closed from the start
         # the skill frame's origin midway between object and zone: both lie in its training area
         frame = self._frame(zone[:2], origin_xy=0.5 * (self.object_xyz(obj)[:2] + zone[:2]))
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="push", obj=obj, half_extents=spec.half_extents,
@@ -568,9 +577,7 @@ class Runtime:
         ok, reason = self._run_policy(op, adapter, done, int(task.max_steps), hold_grip=bool(task.hold_grip))
         pos, _ = self.robot.site_pose()
         self.move_to_pose(np.array([pos[0], pos[1], max(pos[2], self.cfg.motion.approach_height)]), self._hand_quat())
-        self.robot.command_gripper(False)
-        for _ in range(self.cfg.release.decisions):
-            self._decide()
+        self._grip(False)
         self.robot_at = loc2 if ok else self.robot_at
         return ok, reason
 
@@ -589,9 +596,7 @@ class Runtime:
         """The ``release`` primitive: open, then back the hand out along its approach axis
         (straight up for a top grasp): lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
         the object rose with the hand."""
-        self.robot.command_gripper(False)
-        for _ in range(self.cfg.release.decisions):
-            self._decide()
+        self._grip(False)
         self.held = None
         z0 = self.object_xyz(obj)[2]
         pos, _ = self.robot.site_pose()
