@@ -351,13 +351,13 @@ class Robot:
 
     def gripper_moving(self) -> bool:
         """Whether the gripper's setpoint is still on its way to the last command."""
-        return self._grip_rate is not None and self.data.ctrl[self.ids.gripper_actuator] != self._grip_goal
+        return (self._grip_rate is not None and self._grip_goal is not None
+                and self.data.ctrl[self.ids.gripper_actuator] != self._grip_goal)
 
     def _slew_gripper(self) -> None:
         """The setpoint one physics step on; closing, once both pads touch something it goes
         to the closed command, so the hand squeezes with its force at contact as the real
-        hands' grasp commands do (slewed past contact, a stem-held glass turned in the
-        still-weak grip as the skill lifted it: side glass 100 -> 50 %)."""
+        hands' grasp commands do, not ~0.4 s later as a setpoint slewed on past contact would."""
         g = self.ids.gripper_actuator
         if self._grip_goal == self.cfg.gripper_closed and self._both_pads_touch():
             self.data.ctrl[g] = self._grip_goal
