@@ -7,6 +7,7 @@ from omegaconf import OmegaConf
 
 from vdemo import geometry as geo
 from vdemo.config import ConfigError
+from vdemo.deploy.adapter import SkillAdapter, SkillFrame
 from vdemo.deploy.arm import Robot, RobotConfigError, load_robot_spec
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
@@ -70,6 +71,32 @@ def test_each_robots_pads_register_a_grasp_of_a_held_cylinder(name):
     robot.command_gripper(False)  # the fingers leave it at once (bug: the slewed setpoint, left
     robot.step(50)  # past the held object, kept squeezing it for 0.7 s of the 0.5 s release)
     assert robot.pad_contacts(geoms) == (False, False)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ROBOTS)
+def test_a_skill_taking_over_a_held_object_leaves_the_hand_where_the_servos_hold_it(name):
+    """Bug: the skill's target started at the pads' midpoint, which on the 2F-85 swings 11 mm
+    from the IK's site as the linkage fingers close; place's first decision jerked the hand
+    that far and threw a side-held bottle out of the fingers."""
+    rcfg = compose_robot_config(name)
+    cyl = sample_object("cylinder", np.random.default_rng(1))
+    robot, model, data = scene(rcfg, [("target", cyl, (0.55, 0.0))])
+    z0 = cyl.half_extents[2]
+    offset = robot.site_pose()[0] - robot.ee_point()
+    drive(robot, model, data, np.array([0.55, 0.0, 0.2]))
+    drive(robot, model, data, np.array([0.55, 0.0, z0]) + offset)
+    robot.command_gripper(True)
+    for _ in range(30):
+        robot.step(25)
+    drive(robot, model, data, np.array([0.55, 0.0, z0 + 0.1]) + offset, decisions=60)
+    before = robot.site_pose()[0]
+    place = SkillAdapter(robot, model, data, layout="place", obj="target", half_extents=cyl.half_extents,
+                         zone_world=np.array([0.5, -0.2, 0.01]), frame=SkillFrame((0.5, 0.0), 0.0),
+                         max_translation=0.005, max_rotation_deg=1.0, control_timestep=0.05)
+    for _ in range(5):
+        place.apply(np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32))  # stay, closed
+    assert np.linalg.norm(robot.site_pose()[0] - before) < 0.002
 
 
 @pytest.mark.parametrize("edit, match", [

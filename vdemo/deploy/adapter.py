@@ -66,8 +66,8 @@ class SkillAdapter:
         self.centring_holds = 0
         self.hold_when_grasped = hold_when_grasped
         self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
-        self.target_pos = frame.pos_in(robot.ee_point())
-        self.target_quat = frame.quat_in(robot.train_frame_quat())
+        pos, quat = robot.commanded_pose()  # a zero action leaves the arm's setpoints where they are
+        self.target_pos, self.target_quat = frame.pos_in(pos), frame.quat_in(quat)
         # the skill's own env.velocity: the arm's velocities as it reads them, or per decision
         self.velocity = DecisionVelocity() if velocity == "decision_mean" else None
 

@@ -280,6 +280,20 @@ class Robot:
         mujoco.mju_mat2Quat(quat, self.data.site_xmat[self.ids.ee_site])
         return pos, quat
 
+    def commanded_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The EE site's position and the training frame's orientation at the arm's joint
+        setpoints: where the servos hold the hand, which a skill's target starts from. The pads'
+        midpoint is not it: the 2F-85's linkage pads swing 11 mm from the site as they close on
+        a bottle, and a target started there jerked the hand that far and threw the bottle out."""
+        if self.q_target is None:
+            return self.site_pose()[0], self.train_frame_quat()
+        self.configuration.update(self._ik_start())
+        pose = self.configuration.get_transform_frame_to_world(EE_SITE, "site")
+        R = geo.quat_to_mat(pose.rotation().wxyz) @ self._R_body_train
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, R.reshape(-1))
+        return np.asarray(pose.translation(), float), quat
+
     def train_frame_quat(self) -> np.ndarray:
         """Orientation of the training gripper's base frame attached to the live hand."""
         R = self.data.xmat[self.ids.ee_body].reshape(3, 3) @ self._R_body_train
