@@ -155,12 +155,15 @@ def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_p
     shutil.copytree(ROOT / "skills/grasp_and_lift", skill, ignore=shutil.ignore_patterns("top"))
     (skill / "skill.yaml").write_text((skill / "skill.yaml").read_text().replace("by_grasp_type:\n    top: top\n", ""))
     before = json.loads((skill / "metrics.json").read_text())
+    last = max(int(p.name.split("_")[1]) for p in (ROOT / "skills/grasp_and_lift").glob("metrics_*.csv"))
+    stale = skill / f"metrics_{last + 2}_an_earlier_fine_tune.csv"  # bug: kept beside the new lineage
+    stale.write_text("update\n")
     package_run([tmp_path], skill)
+    assert not stale.exists()
     after = json.loads((skill / "metrics.json").read_text())
     assert after["fine_tuned_from"] == "grasp_and_lift"
     assert after["phases"][: len(before["phases"])] == before["phases"]
     assert after["total_frames"] == before["total_frames"] + 1024
-    last = max(int(p.name.split("_")[1]) for p in (ROOT / "skills/grasp_and_lift").glob("metrics_*.csv"))
     assert (skill / f"metrics_{last + 1}_{tmp_path.name}.csv").is_file()
     assert not (skill / "policy.onnx").exists() and not (skill / "evaluation.json").exists()
 

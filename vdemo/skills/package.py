@@ -110,8 +110,8 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
     inherited = _fine_tuned_from(run_dirs[0])
     earlier = [_index(p) for p in inherited.glob("metrics_*.csv")] if inherited is not None else []
     first = max(earlier) + 1 if earlier else 0
-    if inherited is None:
-        for old in out.glob("metrics_*.csv"):
+    for old in out.glob("metrics_*.csv"):  # the replaced weights' stages after the inherited ones
+        if _index(old) >= first:
             old.unlink()
     for i, (run, df) in enumerate(zip(run_dirs, frames), start=first):
         path = out / f"metrics_{i}_{Path(run).name}.csv"
