@@ -6,6 +6,7 @@ deterministic grasp success, on seeds the report does not use.
     python scripts/select_checkpoint.py runs/x hand=panda start=overhead grasp_task=strict grasp_types=[side] \
         episodes=100 seeds=1 first_seed=7      # on the deployment-like probe (evaluate.py's options)
     python scripts/select_checkpoint.py runs/x ... objects=[cylinder,wine_glass]   # on deployment objects
+    python scripts/select_checkpoint.py runs/x start=spawn grasp_task=paper embodiment=fixed   # the paper's world
     python scripts/evaluate.py checkpoint=<the best> episodes=200 seeds=5      # the figure to report
 
 Writes selection.csv into the run folder, best first.
@@ -24,7 +25,7 @@ def main(argv: list[str]) -> None:
         raise SystemExit(__doc__)
     run = repo_path(argv[0])
     opts = parse_options(argv[1:], ("episodes", "seeds", "first_seed", "grasp_types", "hand", "start", "grasp_task",
-                                    "objects"))
+                                    "objects", "embodiment"))
     episodes, seeds = int_option(opts, "episodes", 200, lo=1), int_option(opts, "seeds", 1, lo=1)
     first_seed = int_option(opts, "first_seed", 100, lo=0)
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + ([run / FINAL] if (run / FINAL).exists() else [])
@@ -33,7 +34,8 @@ def main(argv: list[str]) -> None:
     if first_seed < 5:
         print("warning: selecting on seeds that evaluate.py reports on (0-4 by default)")
     probe = {"hand": str(opts.hand) if "hand" in opts else None, "start": opts.get("start", "trained"),
-             "grasp_task": opts.get("grasp_task", "trained"), "objects": list_option(opts, "objects")}
+             "grasp_task": opts.get("grasp_task", "trained"), "objects": list_option(opts, "objects"),
+             "embodiment": opts.get("embodiment", "trained")}
     types = opts.get("grasp_types", ["top", "side"])
     df = rank_checkpoints(paths, episodes, seeds, first_seed, tuple([types] if isinstance(types, str) else types), probe)
     df.to_csv(run / "selection.csv", index=False)

@@ -50,6 +50,8 @@ def test_grasp_recipe_is_the_packaged_lineage(tmp_path):
     ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "s", "select": "a", "probe": {"hand": "no_hand"}}]},
      r"chain.1 \(s\).probe.hand: hand=no_hand"),
     ({"chain": [{"name": "a", "train": ["task=grasp"], "probe": {"start": "overhead"}}]}, "probe is for select steps"),
+    ({"chain": [{"name": "a", "train": ["task=grasp"]}, {"name": "s", "select": "a", "probe": {"embodiment": "own"}}]},
+     r"chain.1 \(s\).probe.embodiment=own"),
     ({"chain": [{"name": "e", "evaluate": {"embodiment": "own"}}]}, r"chain.0 \(e\).evaluate.embodiment=own"),
     ({"chain": [{"name": "e", "evaluate": {"grasp_task": "loose"}}]}, r"chain.0 \(e\).evaluate.grasp_task=loose"),
     ({"skill": "place", "chain": [{"name": "e", "evaluate": {"start": "spawn"}}]},
@@ -178,3 +180,22 @@ def test_demo_steps_observe_as_the_command_line_says(tmp_path):
     assert demos.env.observe_hand and side.env.observe_hand
     assert demos.env.velocity == side.env.velocity == "decision_mean"
     assert demos.seed == 0 and side.seed == 3
+
+
+def test_a_select_probe_with_the_training_grippers_body_ranks_in_the_papers_world(monkeypatch):
+    """``embodiment=fixed``: every ranked episode on the training gripper's own body, as the
+    paper's world the top_world snapshots of the transfer recipe are chosen in."""
+    from vdemo.training import evaluate as ev
+
+    seen = []
+    world = load_config(["task=grasp", "stage=embodiment", "env=embodiment", "env.embodiment.training_fraction=0.5",
+                         "env.world.own_body_papers_world=true"])
+    monkeypatch.setattr(ev, "load_policy", lambda path: (None, world.copy()))
+    monkeypatch.setattr(ev, "evaluate", lambda policy, cfg, *a, **k: seen.append(cfg) or {"top": {"mean": 1.0}})
+    ev.rank_checkpoints(["a.pt"], 1, 1, 100, ("top",), {"start": "spawn", "grasp_task": "paper", "embodiment": "fixed"})
+    ev.rank_checkpoints(["a.pt"], 1, 1, 100, ("top",), {"start": "spawn"})
+    fixed, trained = (c.env for c in seen)
+    assert not fixed.embodiment.enabled and not fixed.world.own_body_papers_world
+    assert trained.embodiment.enabled and trained.embodiment.training_fraction == 0.5
+    with pytest.raises(ConfigError, match="embodiment=own"):
+        ev.rank_checkpoints(["a.pt"], 1, 1, 100, ("top",), {"embodiment": "own"})

@@ -130,6 +130,11 @@ def test_select_checkpoint_ranks_snapshots_and_final(tmp_path):
     assert list(pd.read_csv(tmp_path / "selection.csv").columns) == ["checkpoint", "side", "mean"]
     bad = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "start=nowhere")
     assert bad.returncode != 0 and "start=nowhere: choose one of" in bad.stderr
+    paper = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "grasp_types=[top]", "start=spawn",
+                "grasp_task=paper", "embodiment=fixed")  # the paper's world: the training gripper's own body
+    assert paper.returncode == 0, paper.stderr
+    bad = run("scripts/select_checkpoint.py", str(tmp_path), "episodes=1", "embodiment=own")
+    assert bad.returncode != 0 and "embodiment=own: choose one of" in bad.stderr
     # the chosen snapshot packages with the run's metrics cut at its update
     skill = tmp_path / "skill"
     skill.mkdir()

@@ -47,6 +47,7 @@ class SelectProbeConfig:
     start: str = "trained"  # trained, spawn or overhead
     grasp_task: str = "trained"  # trained, paper or strict
     objects: list[str] | None = None  # every episode's object one of these (conf/tabletop_objects/)
+    embodiment: str = "trained"  # trained, random or fixed (the training gripper's own body)
     grasp_types: list[str] | None = None
     episodes: int | None = None
     seeds: int | None = None

@@ -63,11 +63,13 @@ def rank_checkpoints(paths, episodes: int, seeds: int, first_seed: int, grasp_ty
     """Deterministic grasp success of each checkpoint (a row each, best mean first). Select on
     seeds other than the report's (``evaluate`` uses 0..seeds-1), so the reported figure of
     the chosen checkpoint is not the one it was chosen on. ``probe``: ``probe_config``'s
-    settings (a deployed hand's body, the start, the grasp task)."""
-    rows = []
+    settings (a deployed hand's body, the start, the grasp task) and ``set_embodiment``'s."""
+    rows, probe = [], dict(probe or {})
+    embodiment = probe.pop("embodiment", None) or "trained"
+    check_probe_options("trained", "trained", embodiment)
     for path in paths:
         policy, cfg = load_policy(path)
-        cfg = probe_config(evaluation_config(cfg, grasp_types=grasp_types), **(probe or {}))
+        cfg = set_embodiment(probe_config(evaluation_config(cfg, grasp_types=grasp_types), **probe), embodiment)
         report = evaluate(policy, cfg, episodes, seeds, first_seed=first_seed)
         rows.append({"checkpoint": str(path), **{k: r["mean"] for k, r in report.items()}})
     df = pd.DataFrame(rows)

@@ -153,7 +153,7 @@ def _check_probe(p, where: str) -> None:
     from vdemo.training.evaluate import check_probe_options
 
     try:
-        check_probe_options(p.start, p.grasp_task, objects=p.objects)
+        check_probe_options(p.start, p.grasp_task, p.embodiment, objects=p.objects)
     except ConfigError as error:
         raise ConfigError(f"{where}.{error}") from None
     for t in p.grasp_types or []:
@@ -267,7 +267,8 @@ def _select(cfg, step: Step, out: Path, done: dict, stop_after):
     episodes, seeds, first = pick("episodes", e.select_episodes), pick("seeds", e.select_seeds), pick("first_seed", e.select_first_seed)
     types = tuple(pick("grasp_types", e.select_grasp_types))
     probe = None if p is None else {"hand": p.hand, "start": p.start, "grasp_task": p.grasp_task,
-                                    "objects": None if p.objects is None else list(p.objects)}
+                                    "objects": None if p.objects is None else list(p.objects),
+                                    "embodiment": p.embodiment}
     run = Path(done[step.spec.select]["run"])
     paths = sorted(run.glob(f"{SNAPSHOT}*.pt")) + [run / FINAL]
     ranking = rank_checkpoints(paths, episodes, seeds, first, types, probe)
