@@ -21,6 +21,12 @@
 # with all five assists off 378 / 400; the paper's world (without the rim its report kept until
 # 4e41977) top 95.1 %, side 94.9 % (docs/results.md, "The transfer recipe with the hand in every
 # step", "The paper's world without the rim").
+# side_world, side_glass and top_world were run by hand at 83ca7b6 / 36dcfa0 / f438b7e with
+# these settings and seeds (seed 0 + the offsets; side_world from side_lift_rim snapshot 16,
+# which side_weights chose), then written here; side_glass_probe chose snapshot 32 and
+# top_weights snapshot 32 (100 % on seeds 100-101, tied with 48). Those weights: paper's world
+# top 99.9 % +- 0.3, side 99.5 % +- 0.8 (seeds 0-4 x 200; docs/results.md, "The hand-observing
+# skill at real hand speed"). Not yet run as one chain.
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
@@ -106,15 +112,57 @@ chain:
   - name: side_weights
     select: side_lift_rim
     probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: side_world  # the own body's episodes are the paper's world (its cylinders, a spawn start, its task)
+    init_from: side_weights
+    seed_offset: 13
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=5, task.lift_height=0.05, env.world.object_box_fraction=0.4,
+            env.world.rim_fraction=1.0, "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            env.world.own_body_papers_world=true,
+            "stage.phases=[{name:ppo_bc_world,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_world_probe
+    select: side_world
+    probe: {hand: panda, start: overhead, grasp_task: strict}
+  - name: side_glass  # and the drawn bodies' episodes with deployment objects and the arms' opening
+    init_from: side_world_probe
+    seed_offset: 14
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[side]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            task.side_centre_offset=0.5, task.type_at_closing=true, logger.snapshot_every=16,
+            task.lift_upright_max_deg=5, task.lift_height=0.05, env.world.object_box_fraction=0.4,
+            env.world.rim_fraction=1.0, "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            env.world.own_body_papers_world=true, "env.world.tabletop_objects=[wine_glass,water_bottle]",
+            env.world.tabletop_fraction=0.4, "env.embodiment.finger_travel=[0.025,0.045]",
+            "stage.phases=[{name:ppo_bc_glass,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: side_glass_probe
+    select: side_glass
+    probe: {hand: panda, start: overhead, grasp_task: strict}
   - name: top_dm
     train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
             env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
             env.world.overhead_fraction=0.5, init_from=skills/grasp_and_lift/top,
             "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
+  - name: top_world  # top grasps in the same world: the paper's in the own body's episodes, wrists, objects
+    init_from: top_dm
+    seed_offset: 15
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.01,0.03]", env.world.overhead_fraction=0.5,
+            env.world.own_body_papers_world=true, "env.world.tabletop_objects=[wine_glass,water_bottle]",
+            env.world.tabletop_fraction=0.4, "env.embodiment.finger_travel=[0.025,0.045]",
+            "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]", logger.snapshot_every=16,
+            "stage.phases=[{name:ppo_bc_top_world,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: top_weights  # in the paper's world on seeds 100-101; ties go to the earlier snapshot
+    select: top_world
+    probe: {start: spawn, grasp_task: paper, embodiment: fixed, grasp_types: [top], episodes: 200, seeds: 2, first_seed: 100}
   - name: package
     package:
-      runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim, side_lift, side_lift_rim]
-      weights: side_weights
-      by_grasp_type: {top: top_dm}
+      runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim, side_lift, side_lift_rim, side_world, side_glass]
+      weights: side_glass_probe
+      by_grasp_type: {top: top_weights}
   - name: evaluate  # the paper's world: its task and cylinders, spawn starts, the training gripper's body
     evaluate: {start: spawn, grasp_task: paper, embodiment: fixed}
