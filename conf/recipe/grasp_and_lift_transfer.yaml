@@ -25,7 +25,7 @@
 # these settings and seeds (seed 0 + the offsets; side_world from side_lift_rim snapshot 16,
 # which side_weights chose), then written here; side_glass_probe chose snapshot 32 and
 # top_weights snapshot 32 (100 % on seeds 100-101, tied with 48). Those weights: paper's world
-# top 99.9 % +- 0.3, side 99.5 % +- 0.8 (seeds 0-4 x 200; docs/results.md, "The hand-observing
+# top 99.9 % +- 0.3, side 99.5 % +- 0.8 (seeds 0-4 x 200; docs/results.md, "... the hand-observing
 # skill at real hand speed"). Not yet run as one chain.
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
