@@ -10,7 +10,7 @@ from vdemo.deploy.arm import ROBOT_PREFIX, Robot, RobotConfigError
 from vdemo.deploy.objects import revolution_mesh
 from vdemo.deploy.tabletop import build_tabletop
 from vdemo.deploy_config import compose_robot_config
-from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT
+from vdemo.envs.observations import GRASP_LAYOUT, PLACE_LAYOUT, layout_for
 from vdemo.object_config import object_config, sample_object
 
 RCFG = compose_robot_config("panda")
@@ -210,7 +210,8 @@ def test_pick_up_starts_clear_above_a_tall_object():
     result = run_episode(cfg, policies={"pickUp": first, "place": make_policies(cfg, 0)["place"]})
     bottle_height = 2 * result["runtime"].objects["target"].half_extents[2]
     assert bottle_height + 0.01 > cfg.runtime.motion.approach_height  # the 0.2 m approach alone would not clear it
-    ee_height = GRASP_LAYOUT.unpack(first.first)["ee_pos"][2]  # skill frame: z above the table
+    layout = layout_for("grasp", observe_hand=first.first.size != GRASP_LAYOUT.size)  # as the packaged skill observes
+    ee_height = layout.unpack(first.first)["ee_pos"][2]  # skill frame: z above the table
     assert ee_height >= bottle_height + cfg.runtime.pick.approach_clearance - cfg.runtime.motion.reach_tolerance
 
 

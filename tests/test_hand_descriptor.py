@@ -23,6 +23,8 @@ from vdemo.object_config import sample_object
 from vdemo.robot_config import validate_robot
 from vdemo.training.agent import Agent, load_skill_weights, start_policy
 
+FLOATING = ROOT / "skills" / "starts" / "grasp_and_lift_floating"  # weights trained without the hand descriptor
+
 EMBODIMENT = ["env=embodiment", "env.embodiment.training_fraction=0.3", "env.embodiment.wrist_radius=[0.03,0.07]",
               "env.embodiment.wrist_length=[0.04,0.1]"]
 
@@ -81,7 +83,7 @@ def _skill_agent(observe_hand: bool):
     cfg = load_config(["task=grasp", *EMBODIMENT, f"env.observe_hand={str(observe_hand).lower()}"])
     agent = Agent(task_layout(cfg).size, cfg.algo)
     stats = hand_statistics(cfg, read_embodiment(build_physics(cfg))) if observe_hand else None
-    load_skill_weights(agent, ROOT / "skills" / "grasp_and_lift", stats)
+    load_skill_weights(agent, FLOATING, stats)
     return agent, stats
 
 
@@ -111,7 +113,7 @@ def test_weights_of_another_size_are_refused_naming_init_from():
     cfg = load_config(["task=place"])
     agent = Agent(task_layout(cfg).size, cfg.algo)
     with pytest.raises(ConfigError, match=f"init_from=.*weights for {GRASP_LAYOUT.size} observation numbers"):
-        load_skill_weights(agent, ROOT / "skills" / "grasp_and_lift", (np.zeros(HAND[1]), np.ones(HAND[1])))
+        load_skill_weights(agent, FLOATING, (np.zeros(HAND[1]), np.ones(HAND[1])))
 
 
 def test_robots_name_their_hand_body_and_a_missing_one_is_named():
@@ -203,7 +205,7 @@ def test_a_skill_whose_weights_and_config_disagree_on_the_hand_is_refused(tmp_pa
     from vdemo.storage import StorageError
 
     skill = tmp_path / "grasp_and_lift"
-    shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
+    shutil.copytree(FLOATING, skill, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
     for config in (skill / "config.yaml", skill / "top" / "config.yaml"):
         cfg = yaml.safe_load(config.read_text())
         cfg["env"]["observe_hand"] = True

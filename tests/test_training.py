@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pandas as pd
 import pytest
 import torch
@@ -7,6 +9,7 @@ from vdemo.training import checkpoint as ckpt
 from vdemo.training.trainer import train
 
 TINY = ["preset=tiny", "logger.progress=false"]
+START = Path(load_config(["stage=embodiment"]).stage.init_from)  # the packaged skill stage=embodiment tunes
 
 
 @pytest.mark.slow
@@ -135,7 +138,7 @@ def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_p
 
     cfg = load_config(["task=grasp", "stage=embodiment", "env=embodiment", *TINY, "algo.ppo.hidden=[512,512,512]"])
     train(cfg, tmp_path)
-    skill = torch.load(ROOT / "skills/grasp_and_lift/policy.pt", weights_only=True)["policy"]
+    skill = torch.load(ROOT / START / "policy.pt", weights_only=True)["policy"]
     warm = ckpt.load(tmp_path / "phase0_critic_warmup.pt")["agent"]
     tuned = ckpt.load(tmp_path / "phase1_ppo_bc_embodiment.pt")["agent"]
     body = [k for k in skill if not k.startswith("norm.")]
@@ -152,20 +155,26 @@ def test_fine_tune_starts_from_a_packaged_skill_and_warms_the_critic_alone(tmp_p
     from vdemo.skills.package import package_run
 
     skill = tmp_path / "skill"
-    shutil.copytree(ROOT / "skills/grasp_and_lift", skill, ignore=shutil.ignore_patterns("top"))
+    shutil.copytree(ROOT / START, skill, ignore=shutil.ignore_patterns("top"))
     (skill / "skill.yaml").write_text((skill / "skill.yaml").read_text().replace("by_grasp_type:\n    top: top\n", ""))
     before = json.loads((skill / "metrics.json").read_text())
-    last = max(int(p.name.split("_")[1]) for p in (ROOT / "skills/grasp_and_lift").glob("metrics_*.csv"))
+    last = max(int(p.name.split("_")[1]) for p in (ROOT / START).glob("metrics_*.csv"))
     stale = skill / f"metrics_{last + 2}_an_earlier_fine_tune.csv"  # bug: kept beside the new lineage
     stale.write_text("update\n")
     package_run([tmp_path], skill)
     assert not stale.exists()
     after = json.loads((skill / "metrics.json").read_text())
-    assert after["fine_tuned_from"] == "grasp_and_lift"
+    assert after["fine_tuned_from"] == START.name
     assert after["phases"][: len(before["phases"])] == before["phases"]
     assert after["total_frames"] == before["total_frames"] + 1024
     assert (skill / f"metrics_{last + 1}_{tmp_path.name}.csv").is_file()
     assert not (skill / "policy.onnx").exists() and not (skill / "evaluation.json").exists()
+    # packaged into a new folder, it holds the curves of the stages it inherits (bug: it had none)
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    shutil.copy2(skill / "skill.yaml", fresh / "skill.yaml")
+    package_run([tmp_path], fresh)
+    assert sorted(p.name for p in fresh.glob("metrics_*.csv")) == sorted(p.name for p in skill.glob("metrics_*.csv"))
 
 
 def test_init_from_a_folder_without_weights_names_what_is_missing(tmp_path):
@@ -208,9 +217,10 @@ def test_grasp_types_that_observe_different_velocities_are_refused(tmp_path):
     shutil.copytree(ROOT / "skills" / "grasp_and_lift", skill, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
     top_config = skill / "top" / "config.yaml"
     cfg = yaml.safe_load(top_config.read_text())
-    cfg["env"]["velocity"] = "decision_mean"
+    other = {"decision_mean": "instantaneous", "instantaneous": "decision_mean"}[cfg["env"].get("velocity", "instantaneous")]
+    cfg["env"]["velocity"] = other
     top_config.write_text(yaml.safe_dump(cfg))
-    with pytest.raises(ValueError, match="top weights were trained with env.velocity=decision_mean"):
+    with pytest.raises(ValueError, match=f"top weights were trained with env.velocity={other}"):
         load_skill_policy(skill)
 
 

@@ -63,11 +63,13 @@ def test_an_unknown_velocity_names_its_key(make_cfg):
 
 
 def test_packaged_skills_keep_the_velocities_they_were_trained_with():
-    """Skills trained before env.velocity existed read back as instantaneous (the schema's default)."""
+    """Skills trained before env.velocity existed read back as instantaneous (the schema's default);
+    the hand-observing grasp skill was trained with decision means."""
     from vdemo.skills.policy import load_skill_policy
 
-    for skill in ("grasp_and_lift", "place", "push"):
+    for skill in ("starts/grasp_and_lift_floating", "place", "push"):
         assert load_skill_policy(f"skills/{skill}")[1].env.velocity == "instantaneous"
+    assert load_skill_policy("skills/grasp_and_lift")[1].env.velocity == "decision_mean"
 
 
 def test_place_starts_collect_a_grasp_policy_with_its_own_velocities(monkeypatch, make_cfg):

@@ -144,7 +144,7 @@ chain:
   - name: top_dm
     train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
             env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
-            env.world.overhead_fraction=0.5, init_from=skills/grasp_and_lift/top,
+            env.world.overhead_fraction=0.5, init_from=skills/starts/grasp_and_lift_floating/top,
             "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_dm,frames:1200000,lr:2.0e-5,gail:false,bc:true}]"]
   - name: top_world  # top grasps in the same world: the paper's in the own body's episodes, wrists, objects
     init_from: top_dm

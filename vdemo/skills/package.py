@@ -48,6 +48,18 @@ def lineage_curves(folder: Path) -> list[Path]:
     return own
 
 
+def _copy_inherited_curves(inherited: Path, out: Path, first: int, shared_with: Path | None) -> None:
+    """Give ``out`` the curves of the stages it inherits that it lacks (a fine-tune packaged into
+    a new folder), unless ``shared_with`` (a grasp type's skill folder) holds the same file."""
+    for curve in lineage_curves(inherited):
+        if _index(curve) >= first or (out / curve.name).is_file():
+            continue
+        shared = shared_with / curve.name if shared_with is not None else None
+        if shared is not None and shared.is_file() and shared.read_bytes() == curve.read_bytes():
+            continue
+        shutil.copy2(curve, out / curve.name)
+
+
 def _fine_tuned_from(run_dir: Path) -> Path | None:
     """The packaged skill folder a run started from (``init_from`` naming a folder of skill
     weights with its metrics), or None."""
@@ -113,6 +125,8 @@ def _package_into(run_dirs: list[Path], skill_dir: Path, weights: Path | None, g
     for old in out.glob("metrics_*.csv"):  # the replaced weights' stages after the inherited ones
         if _index(old) >= first:
             old.unlink()
+    if inherited is not None:
+        _copy_inherited_curves(inherited, out, first, shared_with=skill_dir if grasp_type is not None else None)
     for i, (run, df) in enumerate(zip(run_dirs, frames), start=first):
         path = out / f"metrics_{i}_{Path(run).name}.csv"
         df.to_csv(path, index=False)
