@@ -20,9 +20,8 @@ stand_ins: []                 # learned operators run by the scripted operator w
 skills: skills
 # The runtime's own settings, per operator. What a skill was trained with (M_P, M_theta,
 # the decision period, lift height, n_place, zone sizes, upright limit, release patience) is
-# read from the skill's config.yaml, never repeated here. ASSIST marks a rule that overrides
-# a policy decision: a debt of the transfer, not of the skill; all but the side band were
-# tuned on the Panda (vdemo/deploy_config.py: ASSISTS says why each exists).
+# read from the skill's config.yaml, never repeated here. Nothing here overrides, vetoes or
+# rescales a skill's action (docs/design.md, "Deployment": the rules that did, and why they went).
 runtime:
   plans:
     replan: false
@@ -46,16 +45,11 @@ runtime:
     grasp_yaw: clearance      # top pickUp: clearance turns the open hand clear of neighbours; keep
     miss_patience: 60         # pickUp fails after this many decisions closed on nothing (0: never)
     side_from_front: 0.08     # side pickUp starts this far from the object on a side whose level grasp the arm reaches, or toward the base (0: where the hand is)
-    side_descend_in_band: false # ASSIST side pickUp: no descent until the hand is in the skill's side grasp band (false: off)
-    top_close_centring: 0.0   # ASSIST top pickUp: close only once the object's centre is this near the pads' middle (m; 0: off)
-    top_pick_holds_grip: false # ASSIST top pickUp: the hand stays closed once both pads hold the object
   place:                      # learned skills of the place layout (place)
     steps: 400
     approach: above           # trained: start where the skill's training episodes start (its zone_distance from the box); above: over the box
     region: box               # box: object wholly on the box floor (the effect (at ?o box)); zone: the skill's zone
     drop_distance: 0.02       # "dropped" once G is lost and the object moved this far relative to the hand
-    place_speed_scale: 1.0    # ASSIST place moves at this fraction of the skill's M_P and M_theta (1: as trained)
-    place_holds_grip: false   # ASSIST place keeps the hand closed (release is its own operator); false: the skill's C
   release:                    # the release primitive
     decisions: 10
     retreat_distance: 0.08    # release backs the hand out this far along its approach axis

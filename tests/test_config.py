@@ -1,3 +1,5 @@
+import re
+
 import pytest
 from hydra.errors import ConfigCompositionException
 
@@ -85,7 +87,6 @@ def test_task_phases_are_checked_too():
 
 @pytest.mark.parametrize("name, override, key", [
     ("deploy", "runtime.motion.move_speed=-0.005", "runtime.motion.move_speed"),
-    ("deploy", "runtime.place.place_speed_scale=2", "runtime.place.place_speed_scale"),
     ("deploy", "runtime.pick.grasp_yaw=sideways", "runtime.pick.grasp_yaw"),
     ("deploy", "runtime.pick.side_from_front=-0.08", "runtime.pick.side_from_front"),
     ("deploy", "runtime.motion.arm_table_clearance=-0.01", "runtime.motion.arm_table_clearance"),
@@ -158,3 +159,17 @@ def test_a_task_phase_gets_the_schema_defaults(make_cfg):
     phases, init_from = stage_plan(make_cfg("task=place", "stage=embodiment"))
     assert [p.actor for p in phases] == [False, True]  # the second phase does not name it
     assert init_from == "skills/place"
+
+
+@pytest.mark.parametrize("compose_name, override, key", [
+    ("train", "+env.foo=1", "env.foo"),
+    ("deploy", "+runtime.place.place_speed_scale=0.5", "runtime.place.place_speed_scale"),  # a removed assist
+    ("deploy", "+robot.grip_force=3", "robot.grip_force"),
+])
+def test_a_key_added_with_plus_that_no_schema_holds_is_refused_naming_it(compose_name, override, key):
+    """Bug: Hydra's ``+key=value`` added keys under typed nodes, and nothing read them."""
+    from vdemo.deploy_config import compose_deploy_config
+
+    compose_fn = load_config if compose_name == "train" else compose_deploy_config
+    with pytest.raises(ConfigError, match=re.escape(key) + ": no such key"):
+        compose_fn([override])

@@ -229,21 +229,17 @@ class Opener:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("hold", [True, False])
-def test_place_holds_the_grip_when_configured(hold):
+def test_place_opens_when_the_skill_says_so_and_the_drop_is_read_back():
     from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
-    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
-                                 f"runtime.place.place_holds_grip={str(hold).lower()}"])
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted"])
     policies = make_policies(cfg, 0)
     policies["place"] = Opener(policies["place"])
     result = run_episode(cfg, policies=policies)
     place = next(o for o in result["outcomes"] if o.step.startswith("place"))
-    assert place.success == hold and result["success"] == hold
-    if not hold:
-        assert place.reason == "dropped"
-        assert result["runtime"].held is None  # out of the hand: a replan must not plan from holding
+    assert not place.success and not result["success"] and place.reason == "dropped"
+    assert result["runtime"].held is None  # out of the hand: a replan must not plan from holding
 
 
 def test_pick_and_place_table_reports_task_success_with_replans():
@@ -270,93 +266,27 @@ def test_place_is_not_dropped_while_the_object_moves_with_the_hand(monkeypatch):
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
 
 
-def test_side_descent_waits_for_the_hand_to_turn(scene):
-    robot, model, data, obj = scene
-
-    def adapter(min_tilt):
-        return SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
-                            grasp_type="side", frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
-                            max_rotation_deg=1.0, control_timestep=0.05, descend_min_tilt_deg=min_tilt)
-
-    down_and_along = np.array([0.003, 0, -0.003, 1, 0, 0, 0, 0], np.float32)  # within M_P
-    free, held = adapter(0.0), adapter(60.0)
-    assert held.tilt_deg() < 5.0  # the home pose points down
-    for a in (free, held):
-        before = a.target_pos.copy()
-        a.apply(down_and_along)
-        a.moved = a.target_pos - before
-    assert np.allclose(free.moved, [0.003, 0, -0.003])
-    assert np.allclose(held.moved, [0.003, 0, 0])  # along, not down
-    held.tilt_deg = lambda: 75.0  # turned past the limit: descends as trained
-    before = held.target_pos.copy()
-    held.apply(down_and_along)
-    assert np.allclose(held.target_pos - before, [0.003, 0, -0.003])
-
-
-def _top_adapter(scene, **kw):
+def _adapter(scene, grasp_type):
     robot, model, data, obj = scene
     return SkillAdapter(robot, model, data, layout="grasp", obj="target", half_extents=obj.half_extents,
-                        grasp_type="top", frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
-                        max_rotation_deg=1.0, control_timestep=0.05, **kw)
+                        grasp_type=grasp_type, frame=SkillFrame((0.5, 0.0), 0.0), max_translation=0.005,
+                        max_rotation_deg=1.0, control_timestep=0.05)
 
 
-CLOSE_IN_PLACE = np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32)
-OPEN_IN_PLACE = np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32)
-
-
-def test_top_grasp_closes_only_once_the_object_is_centred(scene):
-    free, centring = _top_adapter(scene), _top_adapter(scene, close_centring=0.005)
-    free.apply(CLOSE_IN_PLACE)
-    assert free.closing  # off: closes where the policy asks
-    gap = lambda: np.hypot(*[o for o, _ in centring.offset_in_pad_plane()])
-    before, target = gap(), centring.target_pos.copy()
-    assert before > 0.005  # the home pose is far from the object
-    centring.apply(CLOSE_IN_PLACE)
-    assert not centring.closing and not centring.robot.gripper_commanded_closed()
-    moved = centring.target_pos - target
-    assert np.linalg.norm(moved) == pytest.approx(0.005) and abs(moved[2]) < 1e-5  # M_P, in the pads' plane
-    assert gap() < before  # toward the object's centre
-    centring.offset_in_pad_plane = lambda point=None: [(0.004, np.array([1.0, 0, 0])), (-0.003, np.array([0, 1.0, 0]))]
-    centring.apply(CLOSE_IN_PLACE)
-    assert centring.closing  # within 5 mm on both axes: closes
-
-
-def test_top_grasp_centring_is_measured_from_the_target_ahead_of_the_hand(scene):
-    a = _top_adapter(scene, close_centring=0.005)
-    hand_centred = [(0.0, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]
-    target_ahead = [(-0.012, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # the target ran 12 mm past
-    a.offset_in_pad_plane = lambda point=None: hand_centred if point is None else target_ahead
-    before = a.target_pos.copy()
-    a.apply(CLOSE_IN_PLACE)
-    assert not a.closing  # the hand is centred, its target is not: no close yet
-    assert (a.target_pos - before)[0] == pytest.approx(-0.005)  # back toward the object, M_P at most
-    a.offset_in_pad_plane = lambda point=None: hand_centred
-    a.apply(CLOSE_IN_PLACE)
-    assert a.closing
-
-
-def test_top_grasp_centring_gives_up_after_a_bounded_wait(scene):
-    from vdemo.deploy.adapter import MAX_CENTRING_DECISIONS
-
-    a = _top_adapter(scene, close_centring=0.005)
-    a.offset_in_pad_plane = lambda point=None: [(0.05, np.array([1.0, 0, 0])), (0.0, np.array([0, 1.0, 0]))]  # never reached
-    for _ in range(MAX_CENTRING_DECISIONS):
-        a.apply(CLOSE_IN_PLACE)
-        assert not a.closing
-    a.apply(CLOSE_IN_PLACE)
-    assert a.closing
-
-
-@pytest.mark.parametrize("hold", [True, False])
-def test_top_pick_up_keeps_a_grasped_object(scene, hold):
-    a = _top_adapter(scene, hold_when_grasped=hold)
-    a.apply(CLOSE_IN_PLACE)
-    a.grasped = lambda: True  # both pads on the object
-    a.apply(OPEN_IN_PLACE)
-    assert a.closing == hold and a.robot.gripper_commanded_closed() == hold
-    a.grasped = lambda: False  # not held: the policy's command passes
-    a.apply(OPEN_IN_PLACE)
-    assert not a.closing
+def test_the_adapter_passes_every_decision_of_the_skill_through(scene):
+    """No runtime rule overrides a skill's action (the five assists of issue 16 went with the
+    hand-observing grasp skill): a side grasp descends while still pointing down, a top grasp
+    closes far from the object's centre, and a held object opens when the skill says so."""
+    side = _adapter(scene, "side")
+    before = side.target_pos.copy()
+    side.apply(np.array([0.003, 0, -0.003, 1, 0, 0, 0, 0], np.float32))  # down and along, within M_P
+    assert np.allclose(side.target_pos - before, [0.003, 0, -0.003])
+    top = _adapter(scene, "top")
+    top.apply(np.array([0, 0, 0, 1, 0, 0, 0, 1], np.float32))
+    assert top.closing and top.robot.gripper_commanded_closed()
+    top.grasped = lambda: True  # both pads on the object
+    top.apply(np.array([0, 0, 0, 1, 0, 0, 0, 0], np.float32))
+    assert not top.closing and not top.robot.gripper_commanded_closed()
 
 
 def _pnp_run(folder, objects, policy="skills"):

@@ -111,7 +111,7 @@ def test_pick_up_that_stays_closed_on_nothing_fails_early():
 
 
 @pytest.mark.slow
-def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monkeypatch):
+def test_pick_and_place_run_at_the_training_step_limits(monkeypatch):
     from vdemo.deploy import runtime
     from vdemo.deploy.episode import make_policies, run_episode
 
@@ -123,13 +123,12 @@ def test_place_runs_at_the_configured_fraction_of_the_training_step_limits(monke
             built.append((kw["layout"], self.max_t, self.max_r))
 
     monkeypatch.setattr(runtime, "SkillAdapter", Recording)
-    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
-                                 "runtime.place.place_speed_scale=0.5"])
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted"])
     policies = make_policies(cfg, 0)
     result = run_episode(cfg, policies=policies)
     r = load_config([]).env.action  # the packaged skills' training step limits
     assert ("grasp", r.max_translation, np.deg2rad(r.max_rotation_deg)) in built
-    assert ("place", 0.5 * r.max_translation, np.deg2rad(0.5 * r.max_rotation_deg)) in built
+    assert ("place", r.max_translation, np.deg2rad(r.max_rotation_deg)) in built
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
 
 
@@ -206,14 +205,21 @@ def test_a_side_pickup_starts_toward_the_base_with_its_closing_axis_across_the_l
 
 def test_a_side_pickup_starts_on_a_side_from_which_the_arm_reaches_a_level_grasp(monkeypatch):
     rt = _runtime()
-    centre, xy, q = rt.object_xyz("target")[:2], np.array([0.3, 0.2]), rt._hand_quat()
+    centre, q = rt.object_xyz("target")[:2], rt._hand_quat()
     d, across = rt.cfg.pick.side_from_front, rt._across_closing()
-    for errors, expected in (([0.0, 0.0], xy), ([0.0, 0.05], centre - d * across[0]), ([0.05, 0.0], centre - d * across[1])):
+    for errors, expected in (([0.0, 0.05], centre - d * across[0]), ([0.05, 0.0], centre - d * across[1])):
         monkeypatch.setattr(rt, "_level_side_errors", lambda obj, e=errors: e)
-        start, quat = rt._side_pickup_start("target", xy, q)
-        assert np.allclose(start, expected) and np.allclose(quat, q)  # the hand's yaw kept
+        for side in across:  # wherever the hand is
+            start, quat = rt._side_pickup_start("target", centre + 0.04 * side, q)
+            assert np.allclose(start, expected) and np.allclose(quat, q)  # the hand's yaw kept
+    # reached from both sides: on the hand's side, the one the plan's move chose (bug: the hand
+    # stayed one cell beside the object, and the skill went round to the other side)
+    monkeypatch.setattr(rt, "_level_side_errors", lambda obj: [0.0, 0.0])
+    for i, side in enumerate(across):
+        start, quat = rt._side_pickup_start("target", centre - 0.04 * side, q)
+        assert np.allclose(start, centre - d * across[i]) and np.allclose(quat, q)
     monkeypatch.setattr(rt, "_level_side_errors", lambda obj: [0.05, 0.05])
-    start, quat = rt._side_pickup_start("target", xy, q)
+    start, quat = rt._side_pickup_start("target", np.array([0.3, 0.2]), q)
     base_xy, base_q = rt._side_start("target", d)
     assert np.allclose(start, base_xy) and np.allclose(quat, base_q)  # from neither: toward the base
 

@@ -124,19 +124,6 @@ def test_a_table_is_stamped_with_the_commit_the_robot_and_the_skill_versions(ski
     assert weights_version(skills_copy / "place") != before and "move=" not in line  # primitives have no weights
 
 
-@pytest.mark.parametrize("on, band", [(True, 60.0), (False, 0.0)])
-def test_side_descent_waits_for_the_skills_own_side_band(skills_copy, on, band):
-    """No tuned angle: the side grasp band comes from the skill's training config."""
-    from vdemo.deploy_config import compose_deploy_config
-
-    _, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, skills_copy)
-    cfg = compose_deploy_config([f"runtime.pick.side_descend_in_band={str(on).lower()}"]).runtime
-    rt = Runtime(cfg, None, None, None, None, {}, (0.0, 0.0), {}, repository=repo)
-    trained = rt.trained("pickUp")
-    assert trained.task.side_max_tilt_deg == 30.0
-    assert rt._side_band_deg(trained) == band
-
-
 def test_place_can_start_at_the_skills_own_zone_distance(skills_copy):
     """``place.approach=trained``: the start lies task.zone_distance from the box, on the hand's side."""
     import numpy as np

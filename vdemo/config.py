@@ -568,8 +568,30 @@ def _embodiment(cfg: DictConfig) -> None:
     _range(cfg, f"{key}.training_fraction", 0.0, 1.0)
 
 
+def reject_unknown_keys(cfg, where: str = "") -> None:
+    """Hydra's ``+key=value`` adds a key even under a typed node, where nothing would read it:
+    raise ``ConfigError`` naming the first key that no schema field holds."""
+    from dataclasses import is_dataclass
+
+    from omegaconf import ListConfig
+
+    if isinstance(cfg, ListConfig):
+        for i in range(len(cfg)):
+            reject_unknown_keys(cfg._get_node(i), f"{where}{i}.")
+        return
+    if not isinstance(cfg, DictConfig):
+        return
+    schema = OmegaConf.get_type(cfg)
+    known = {f.name for f in fields(schema)} if is_dataclass(schema) else None
+    for key in cfg:
+        if known is not None and key not in known:
+            raise ConfigError(f"{where}{key}: no such key (the schema {schema.__name__} holds {sorted(known)})")
+        reject_unknown_keys(cfg._get_node(key), f"{where}{key}.")
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` naming the first key whose value cannot work."""
+    reject_unknown_keys(cfg)
     if cfg.task.name not in TASKS:
         raise ConfigError(f"task.name={cfg.task.name!r} is unknown; choose one of {TASKS}")
     _grasp_types(cfg, "task.grasp_types")

@@ -15,7 +15,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from vdemo.config import ConfigError, compose
+from vdemo.config import ConfigError, compose, reject_unknown_keys
 from vdemo.object_config import object_names
 from vdemo.robot_config import RobotConfig, register_robot_config, validate_robot
 
@@ -52,10 +52,7 @@ class PickConfig:
     approach_clearance: float = MISSING
     grasp_yaw: str = MISSING
     miss_patience: int = MISSING
-    side_descend_in_band: bool = MISSING
     side_from_front: float = MISSING  # m (Runtime._side_pickup_start); 0: the side pickUp starts where the hand is
-    top_close_centring: float = MISSING
-    top_pick_holds_grip: bool = MISSING
 
 
 @dataclass
@@ -63,8 +60,6 @@ class PlaceConfig:
     steps: int = MISSING
     region: str = MISSING
     drop_distance: float = MISSING
-    place_speed_scale: float = MISSING
-    place_holds_grip: bool = MISSING
     approach: str = MISSING
 
 
@@ -84,24 +79,6 @@ class RuntimeConfig:
     pick: PickConfig = field(default_factory=PickConfig)
     place: PlaceConfig = field(default_factory=PlaceConfig)
     release: ReleaseConfig = field(default_factory=ReleaseConfig)
-
-
-# Rules that override a policy decision, tuned on the Panda: debts of the transfer, each with
-# the failure it was added for (docs/results.md, "Deployment on the Panda"). Off values in brackets.
-ASSISTS = {
-    "pick.side_descend_in_band": "the policy lowered the Panda's hand beside the object while still turning it, "
-                                 "closed at 25-30 deg from down (outside the side grasp's band) and knocked it "
-                                 "over; the hand now holds its height until it is within the band the skill was "
-                                 "trained to grasp in, 90 - task.side_max_tilt_deg from down (false: off)",
-    "pick.top_close_centring": "the Panda's pads are 17 mm wide (training 22 mm): top grasps closed 11-12 mm "
-                               "off centre and the object pivoted out at place; measured from the hand's "
-                               "target, which runs ahead of the hand (0: off)",
-    "pick.top_pick_holds_grip": "the policy opened its grasp of the bottle's shoulder 5-8 decisions after "
-                                "closing (false: off)",
-    "place.place_speed_scale": "the full-speed descent tipped stem-held glasses out of the fingers (1: off)",
-    "place.place_holds_grip": "the place skill opened at once on side-held bottles tilted in the Panda's grasp; "
-                              "its C carries no task information in training (false: off)",
-}
 
 
 @dataclass
@@ -225,10 +202,9 @@ def validate_runtime(cfg: DictConfig) -> None:
     _positive(cfg, f"{r}.place.drop_distance")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
               f"{r}.motion.arm_table_clearance",
-              f"{r}.pick.approach_clearance", f"{r}.pick.top_close_centring", f"{r}.pick.side_from_front",
+              f"{r}.pick.approach_clearance", f"{r}.pick.side_from_front",
               f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
     _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")
-    _check(cfg, f"{r}.place.place_speed_scale", lambda v: 0 < v <= 1, "must be in (0, 1] (1: the trained step limits)")
     _one_of(cfg, f"{r}.pick.grasp_yaw", ("clearance", "keep"))
     _one_of(cfg, f"{r}.place.region", ("box", "zone"))
     _one_of(cfg, f"{r}.place.approach", ("trained", "above"))
@@ -248,6 +224,7 @@ def validate_workspace(cfg: DictConfig) -> None:
 
 
 def validate_deploy(cfg: DictConfig) -> None:
+    reject_unknown_keys(cfg)
     _one_of(cfg, "task.name", DEPLOY_TASKS)
     _one_of(cfg, "object", object_names())
     _one_of(cfg, "mode", MODES)
@@ -276,6 +253,7 @@ def validate_evaluate_tasks(cfg: DictConfig) -> None:
 
 
 def validate_plan(cfg: DictConfig) -> None:
+    reject_unknown_keys(cfg)
     _one_of(cfg, "problem.object", object_names())
     _one_of(cfg, "problem.mode", MODES)
     _at_least(cfg, 0, "problem.obstacles", "problem.wide_obstacles")

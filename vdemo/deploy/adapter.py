@@ -18,9 +18,6 @@ from vdemo.envs.base_task import process_action
 from vdemo.envs.observations import layout_for, observation_fields
 from vdemo.envs.velocity import DecisionVelocity
 
-# a grasp whose centring cannot finish (an arm at its limits) closes as the policy asked
-MAX_CENTRING_DECISIONS = 10
-
 
 class SkillFrame:
     def __init__(self, origin_xy, yaw: float):
@@ -47,8 +44,7 @@ class SkillFrame:
 class SkillAdapter:
     def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
                  zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
-                 control_timestep: float, descend_min_tilt_deg: float = 0.0, close_centring: float = 0.0,
-                 hold_when_grasped: bool = False, velocity: str = "instantaneous", hand=None):
+                 control_timestep: float, velocity: str = "instantaneous", hand=None):
         self.robot, self.model, self.data = robot, model, data
         self.layout = layout_for(layout, hand is not None)
         self.hand = hand  # the skill's hand descriptor of this robot, when it observes one
@@ -61,10 +57,6 @@ class SkillAdapter:
         self.max_t, self.max_r = max_translation, np.deg2rad(max_rotation_deg)
         self.substeps = max(1, round(control_timestep / model.opt.timestep))
         self.dt = control_timestep
-        self.descend_min_tilt = descend_min_tilt_deg
-        self.close_centring = close_centring
-        self.centring_holds = 0
-        self.hold_when_grasped = hold_when_grasped
         self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
         pos, quat = robot.commanded_pose()  # a zero action leaves the arm's setpoints where they are
         self.target_pos, self.target_quat = frame.pos_in(pos), frame.quat_in(quat)
@@ -100,35 +92,6 @@ class SkillAdapter:
             object_linvel=lin, object_angvel=ang, ee_pos=ee, gripper_quat=gquat, gripper_linvel=hlin,
             gripper_angvel=hang, grasped=self.grasped(), grasp_type=self.grasp_type, zone=self.zone, hand=self.hand))
 
-    def tilt_deg(self) -> float:
-        """Angle of the fingers' pointing direction from straight down."""
-        return float(np.rad2deg(geo.tilt_from(self.robot.approach_axis(), np.array([0.0, 0.0, -1.0]))))
-
-    def offset_in_pad_plane(self, point=None) -> list[tuple[float, np.ndarray]]:
-        """Object centre minus ``point`` (world; default the end-effector point) along the
-        closing axis and across the pads' width (the training frame's x and y), each with that
-        axis in the skill frame."""
-        R = geo.quat_to_mat(self.robot.train_frame_quat())
-        d = self.data.xpos[self.body] - (self.robot.ee_point() if point is None else point)
-        return [(float(R[:, i] @ d), self.frame.vec_in(R[:, i])) for i in (0, 1)]
-
-    def _centre_before_closing(self, dp):
-        """Hold the hand open and slide it in the pads' plane toward the object's centre
-        (replacing the policy's motion along those axes, at most M_P a decision in all) until
-        the centre is within ``close_centring`` of the end-effector point, and of its target,
-        on both axes; then close as the policy asked. The correction is measured from the
-        target, which runs ahead of the hand: measured from the hand it overshot (bottle tops
-        closed on nothing one decision after the hand had been found centred)."""
-        hand = self.offset_in_pad_plane()
-        target = self.offset_in_pad_plane(self.frame.pos_out(self.target_pos))
-        centred = all(abs(o) <= self.close_centring for o, _ in [*hand, *target])
-        if centred or self.centring_holds >= MAX_CENTRING_DECISIONS:
-            return dp, True
-        self.centring_holds += 1
-        for offset, axis in target:
-            dp = dp + (offset - dp @ axis) * axis
-        return geo.clip_norm(dp, self.max_t), False
-
     def target_pose(self) -> np.ndarray:
         return np.concatenate([self.target_pos, self.target_quat]).astype(np.float32)
 
@@ -136,12 +99,6 @@ class SkillAdapter:
     def apply(self, action: np.ndarray) -> float:
         """One decision: move the target as the training env does, solve IK, step physics."""
         dp, dq, close = process_action(action, self.max_t, self.max_r)
-        if self.descend_min_tilt and self.tilt_deg() < self.descend_min_tilt:
-            dp[2] = max(dp[2], 0.0)  # hold the height until the hand has turned that far
-        if self.hold_when_grasped and self.grasped():
-            close = True  # the policy's re-grasp opens a held object: only the runtime ends the grasp
-        if close and not self.closing and self.close_centring:
-            dp, close = self._centre_before_closing(dp)
         self.target_pos = self.target_pos + dp
         q = geo.quat_mul(self.target_quat, dq)
         self.target_quat = q / np.linalg.norm(q)

@@ -396,10 +396,7 @@ class Runtime:
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
                                max_translation=trained.env.action.max_translation,
                                max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained),
-                               descend_min_tilt_deg=self._side_band_deg(trained) if mode != "top" else 0.0,
-                               close_centring=self.cfg.pick.top_close_centring if mode == "top" else 0.0,
-                               hold_when_grasped=mode == "top" and self.cfg.pick.top_pick_holds_grip)
+                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
 
         missed = [0]
 
@@ -423,18 +420,22 @@ class Runtime:
         return ok, reason
 
     def _side_pickup_start(self, obj: str, xy: np.ndarray, quat: np.ndarray):
-        """Where a side pickUp starts (xy, hand orientation). The skill approaches from the side
-        its hand starts on, along the axis across its closing axis; where the arm reaches a level
-        grasp at the object's centre from both sides, the hand stays where it is; from one side,
-        it starts ``pick.side_from_front`` from the object on that side, its yaw kept; from
-        neither, toward the base (``_side_start``)."""
+        """Where a side pickUp starts (xy, hand orientation): ``pick.side_from_front`` from the
+        object, its yaw kept, on the side the hand is on (the plan's move brought it to the cell
+        beside the object on the side it found free) where the arm reaches a level grasp at the
+        object's centre from there; else on the side it reaches from; else toward the base
+        (``_side_start``). The skill approaches from the side its hand starts on, along the axis
+        across its closing axis; from one cell (4 cm) beside the object, 18 cm above it, it
+        went round to the other side, into the obstacles the plan had kept it clear of (traced
+        on the Panda's clear-and-place, 5 of 50 bottles)."""
         reached = [e < self.cfg.motion.reach_tolerance for e in self._level_side_errors(obj)]
-        if all(reached):
-            return xy, quat
-        distance = self.cfg.pick.side_from_front
-        if any(reached):
-            return self.object_xyz(obj)[:2] - distance * self._across_closing()[reached.index(True)], quat
-        return self._side_start(obj, distance)
+        distance, centre = self.cfg.pick.side_from_front, self.object_xyz(obj)[:2]
+        across = self._across_closing()
+        if not any(reached):
+            return self._side_start(obj, distance)
+        # a start at centre - distance * across[i] approaches along across[i]: the hand's side is the i it lies behind
+        behind = [float(-(xy - centre) @ a) if ok else -np.inf for a, ok in zip(across, reached)]
+        return centre - distance * across[int(np.argmax(behind))], quat
 
     def _across_closing(self) -> tuple[np.ndarray, np.ndarray]:
         """The two horizontal directions across the hand's closing axis: the ways a side grasp approaches."""
@@ -474,11 +475,6 @@ class Runtime:
         yaw = (yaw + np.pi / 2) % np.pi - np.pi / 2  # either way along the line: the smaller turn
         return centre - distance * radial, geo.quat_mul(geo.axis_angle_quat([0, 0, 1], yaw), self._hand_quat())
 
-    def _side_band_deg(self, trained) -> float:
-        """``pick.side_descend_in_band``: the tilt from down where the skill's side grasps begin
-        (its task.side_max_tilt_deg from horizontal), below which the hand keeps its height."""
-        return 90.0 - float(trained.task.side_max_tilt_deg) if self.cfg.pick.side_descend_in_band else 0.0
-
     def _top_grasp_quat(self, obj: str) -> np.ndarray:
         """The hand turned about the vertical so that its open footprint clears the objects
         around ``obj`` (``grasp_yaw=clearance``); ``keep``: the current orientation."""
@@ -503,13 +499,10 @@ class Runtime:
         spec, trained = self.objects[obj], self.trained(op)
         task = trained.task
         zone = np.array([*self.locations[loc2], box_floor_height()])
-        # place runs at place_speed_scale of the training step limits (M_P, M_theta): a glass
-        # held by its stem tips out of the fingers under the full-speed descent, as in a carry
-        slow = self.cfg.place.place_speed_scale
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="place", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=self._frame(zone[:2]),
-                               max_translation=slow * trained.env.action.max_translation,
-                               max_rotation_deg=slow * trained.env.action.max_rotation_deg,
+                               max_translation=trained.env.action.max_translation,
+                               max_rotation_deg=trained.env.action.max_rotation_deg,
                                control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
@@ -533,9 +526,8 @@ class Runtime:
             return None
 
         # a skill trained with task.hold_grip keeps the hand closed as in its training world (the
-        # plan's release opens it); place_holds_grip does the same for a skill trained without
-        hold = trained.task.hold_grip or self.cfg.place.place_holds_grip
-        ok, reason = self._run_policy(op, adapter, done, self.cfg.place.steps, hold_grip=hold)
+        # plan's release opens it)
+        ok, reason = self._run_policy(op, adapter, done, self.cfg.place.steps, hold_grip=trained.task.hold_grip)
         self.robot_at = loc2 if ok else self.robot_at
         if reason == "dropped":  # out of the hand: a replan reads where it lies
             self.held = None
