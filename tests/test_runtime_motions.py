@@ -83,6 +83,21 @@ def test_release_fails_when_the_object_rises_with_the_hand():
     assert not ok and reason == "object rose with the hand"
 
 
+def test_an_object_let_go_over_the_disposal_point_has_not_risen_with_the_hand():
+    """Bug: the held height was read once the hand had opened, when an obstacle dropped off the
+    table was already at the floor; settling 3 cm higher there, it failed the release (traced:
+    4 of the Gen3's 50 clear-and-place episodes)."""
+    import itertools
+
+    rt = _runtime()
+    opened, real_grip, real_xyz = [], rt._grip, rt.object_xyz
+    rt._grip = lambda close: opened.append(close) or real_grip(close)
+    floor = itertools.chain([-0.74], itertools.repeat(-0.71))  # at the floor, then settled
+    rt.object_xyz = lambda name: np.array([*real_xyz(name)[:2], next(floor) if opened else 0.23])
+    ok, reason = rt.open_gripper("target")
+    assert ok, reason
+
+
 def test_carries_run_with_the_noslip_pass_and_the_skills_without():
     rt = _runtime()
     seen = set()
