@@ -103,6 +103,19 @@ def test_clear_and_place_removes_blockers_in_order(cap):
     assert result.steps()[:4] == ["move(home, c0_7)", "pickUp(top, o1)", "move(c0_7, disposal)", "release(o1)"]
 
 
+def test_a_side_the_arm_cannot_grasp_from_is_neither_free_nor_cleared(cap):
+    """The same scene with the left side out of the arm's reach: the right corridor is cleared."""
+    bottle = SceneObject("bottle", *GRID.center(5, 5), 0.025, unreachable=frozenset({"left"}))
+    obstacles = [SceneObject(n, *GRID.center(r, c), 0.02) for n, (r, c) in
+                 {"o1": (0, 6), "o2": (2, 6), "o3": (3, 7), "o4": (1, 3), "o5": (0, 4), "o6": (3, 3)}.items()]
+    problem, ab = make_problem(cap, Scene([*obstacles, bottle], box_xy=(0.2, 0.3)), GRID, "clear_and_place", obj="bottle")
+    assert not any(f[:3] == ("next_blocker", "bottle", "left") for f in ab.facts) and ("left_free", "bottle") not in ab.facts
+    result = Planner(cap).plan(problem)
+    picked = [s.split(", ")[1][:-1] for s in result.steps() if s.startswith("pickUp(top")]
+    assert set(picked) <= {"o4", "o5", "o6"} and picked  # the right corridor's
+    assert "pickUp(side, bottle)" in result.steps()
+
+
 def test_free_side_needs_no_clearing(cap):
     scene = Scene([SceneObject("bottle", *GRID.center(5, 5), 0.025)], box_xy=(0.2, 0.3))
     problem, _ = make_problem(cap, scene, GRID, "clear_and_place", obj="bottle")

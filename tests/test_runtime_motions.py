@@ -239,12 +239,32 @@ def test_a_side_pickup_starts_on_a_side_from_which_the_arm_reaches_a_level_grasp
     assert np.allclose(start, base_xy) and np.allclose(quat, base_q)  # from neither: toward the base
 
 
+def test_the_planner_is_told_the_side_the_arm_cannot_grasp_from(monkeypatch):
+    """From the hover over the cell on each side (where a plan's move leaves the hand): a side
+    is unreachable when the level grasp from it fails and the other's does not; cached per
+    object position."""
+    rt = _runtime()
+    calls = []
+
+    def errors(obj, body_quat=None, start=None):
+        calls.append(start)
+        across = rt._across_closing(body_quat)
+        return [0.0 if a[1] > 0 else 0.05 for a in across]  # only the approach toward +y: from the right
+
+    monkeypatch.setattr(rt, "_level_side_errors", errors)
+    assert rt.unreachable_sides("target") == frozenset({"left"})
+    assert len(calls) == 2 and rt.unreachable_sides("target") == frozenset({"left"}) and len(calls) == 2
+    rt._unreachable.clear()
+    monkeypatch.setattr(rt, "_level_side_errors", lambda obj, body_quat=None, start=None: [0.05, 0.05])
+    assert rt.unreachable_sides("target") == frozenset()  # from neither: the runtime starts toward the base
+
+
 def test_the_level_side_check_turns_the_hand_level_toward_each_side(monkeypatch):
     from vdemo import geometry as geo
 
     rt = _runtime()
     asked = []
-    monkeypatch.setattr(rt.robot, "reach_error", lambda p, q: asked.append((p, q)) or 0.0)
+    monkeypatch.setattr(rt.robot, "reach_error", lambda p, q, start=None: asked.append((p, q)) or 0.0)
     assert rt._level_side_errors("target") == [0.0, 0.0]
     closing = geo.quat_to_mat(rt.robot.train_frame_quat())[:, 0]
     for (p, q), approach in zip(asked, rt._across_closing()):
@@ -347,6 +367,7 @@ def test_the_gen3_reaches_the_far_corner_from_home_led_to_its_goal_joints(monkey
         return postures, cost
 
     monkeypatch.setattr(Runtime, "_guide", record)
+    monkeypatch.setattr(Runtime, "unreachable_sides", lambda self, obj: frozenset())  # the plan of the trace
     cfg = compose_deploy_config(["task=clear_and_place", "robot=gen3_2f85", "obstacles=5", "seed=3005"])
     result = run_episode(cfg)
     assert any(guided), "no line stalls any more: this test no longer tests the guidance"

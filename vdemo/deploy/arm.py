@@ -418,11 +418,12 @@ class Robot:
             q[self._ik_arm] = self.configuration.q[self._ik_arm]
         return err
 
-    def reach_error(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> float:
+    def reach_error(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60, start=None) -> float:
         """How near the EE site the IK gets to (pos, ee_body orientation) from the current
-        joints, solved on the robot alone, with the joint limits, without moving anything."""
+        joints (or the arm joints ``start``), solved on the robot alone, with the joint limits,
+        without moving anything."""
         q = self._q_home.copy()
-        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos]
+        q[self._ik_arm] = self.data.qpos[self.ids.arm_qpos] if start is None else start
         return self._iterate(q, pos, body_quat, 0.1, iterations, self._joint_range)
 
     def goal_joints(self, pos: np.ndarray, body_quat: np.ndarray, iterations: int = 60) -> list[tuple[np.ndarray, float]]:

@@ -81,6 +81,7 @@ class Runtime:
         self.held: str | None = None
         self.on_step = on_step
         self.locations: dict = {}
+        self._unreachable: dict = {}  # (object, xy in mm) -> sides the arm reaches no side grasp from
         self._check_hand()
 
     # ---- sensing ---------------------------------------------------------------------
@@ -99,7 +100,8 @@ class Runtime:
             elif z < geo.OFF_TABLE_Z or self.grid.index(x, y) is None:
                 placed[name] = DISPOSAL
             else:
-                table_objects.append(SceneObject(name, x, y, spec.half_extents[0], grip_width=spec.narrowest_width))
+                table_objects.append(SceneObject(name, x, y, spec.half_extents[0], grip_width=spec.narrowest_width,
+                                                 unreachable=self.unreachable_sides(name)))
         if self.table is None:
             raise ExecutionError("the runtime senses the scene only with the table config (Runtime(table=...))")
         scene = Scene(table_objects, box_xy=self.box_xy, held=self.held, robot_at=self.robot_at,
@@ -112,6 +114,31 @@ class Runtime:
             ab.objects[name] = "item"
         self.locations = ab.locations
         return ab
+
+    def unreachable_sides(self, obj: str) -> frozenset:
+        """The side (``left``: +y, ``right``: -y) of ``obj`` from which the arm reaches no level
+        grasp at its centre, starting from the hover over the cell on that side (where a plan's
+        move leaves the hand), when it reaches one from the other; for the planner. A side
+        pickUp starts on a side the arm reaches (``_side_pickup_start``), so a plan that had
+        cleared the other side sent the hand into the obstacles it left (traced: 5 of the
+        Gen3's 50 clear-and-place episodes). Found once per object position."""
+        if self.robot is None or self.grid.index(*self.object_xyz(obj)[:2]) is None:
+            return frozenset()
+        key = (obj, *np.round(1000 * self.object_xyz(obj)[:2]).astype(int).tolist())
+        if key not in self._unreachable:
+            r, c = self.grid.index(*self.object_xyz(obj)[:2])
+            down, tol = self.down_quat(), self.cfg.motion.reach_tolerance
+            reached = {}
+            for side, dc in (("left", 1), ("right", -1)):
+                xy = np.array(self.grid.center(r, c + dc))
+                joints, err = self.robot.goal_joints(np.array([*xy, self._hover_height(xy)]), down)[0]
+                approach = np.array([0.0, -float(dc)])  # from the left the hand moves toward -y
+                errors = self._level_side_errors(obj, down, start=joints) if err < tol else [np.inf, np.inf]
+                along = [e for e, a in zip(errors, self._across_closing(down)) if a @ approach > 0.9]
+                reached[side] = bool(along) and along[0] < tol
+            one = [s for s, ok in reached.items() if not ok] if sum(reached.values()) == 1 else []
+            self._unreachable[key] = frozenset(one)
+        return self._unreachable[key]
 
     # ---- motions ---------------------------------------------------------------------
     def _decide(self):
@@ -437,23 +464,31 @@ class Runtime:
         behind = [float(-(xy - centre) @ a) if ok else -np.inf for a, ok in zip(across, reached)]
         return centre - distance * across[int(np.argmax(behind))], quat
 
-    def _across_closing(self) -> tuple[np.ndarray, np.ndarray]:
-        """The two horizontal directions across the hand's closing axis: the ways a side grasp approaches."""
-        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:2, 0]
+    def _across_closing(self, body_quat: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The two horizontal directions across the hand's closing axis (the hand as it is, or
+        with its ee_body at ``body_quat``): the ways a side grasp approaches."""
+        closing = self._closing_axis(body_quat)[:2]
         across = np.array([-closing[1], closing[0]]) / max(np.linalg.norm(closing), 1e-9)
         return across, -across
 
-    def _level_side_errors(self, obj: str) -> list[float]:
-        """The IK's error (on the robot alone) at the object's centre with the hand turned about
-        its closing axis from pointing down to level, pointing each way of ``_across_closing``."""
-        centre, q = self.object_xyz(obj), self._hand_quat()
-        closing = geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+    def _closing_axis(self, body_quat: np.ndarray | None = None) -> np.ndarray:
+        if body_quat is None:
+            return geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
+        return (geo.quat_to_mat(body_quat) @ self.robot._R_body_train)[:, 0]
+
+    def _level_side_errors(self, obj: str, body_quat: np.ndarray | None = None, start=None) -> list[float]:
+        """The IK's error (on the robot alone, from the arm's joints or ``start``) at the
+        object's centre with the hand (as it is, or at ``body_quat``) turned about its closing
+        axis from pointing down to level, pointing each way of ``_across_closing``."""
+        centre = self.object_xyz(obj)
+        q = self._hand_quat() if body_quat is None else np.asarray(body_quat, float)
+        closing = self._closing_axis(body_quat)
         errors = []
-        for approach in self._across_closing():
+        for approach in self._across_closing(body_quat):
             for sign in (1.0, -1.0):
                 turned = geo.quat_mul(geo.axis_angle_quat(closing, sign * np.pi / 2), q)
                 if self.robot.approach_axis_of(turned)[:2] @ approach > 0.9:
-                    errors.append(self.robot.reach_error(centre, turned))
+                    errors.append(self.robot.reach_error(centre, turned, start=start))
                     break
             else:  # the hand does not point down: no level grasp by a turn about its closing axis
                 errors.append(float("inf"))

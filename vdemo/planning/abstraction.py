@@ -16,7 +16,9 @@ Rules:
   free: the approach cell a = d(cell(o)) and the cells in front of it, ``corridor`` rows deep
   (to the front edge when None) and ``corridor_width`` columns wide centred on a's column,
   since the hand arrives from the robot's side. Every other object whose centre lies in that
-  corridor blocks the side; they are removed nearest the robot first.
+  corridor blocks the side; they are removed nearest the robot first. A side in the object's
+  ``unreachable`` (the runtime's IK: the arm reaches no level grasp from there) is neither
+  free nor cleared.
   A top grasp needs the two cells beside o along the closing axis (±y) free for the fingers:
   an object there blocks the front.
 - ``left_free/right_free/front_free(o)`` hold when the side has no blocker; the blocker
@@ -61,6 +63,7 @@ class SceneObject:
     radius: float
     movable: bool = True
     grip_width: float | None = None  # the narrowest width a grasp closes on (None: 2 x radius)
+    unreachable: frozenset = frozenset()  # sides ("left", "right") the arm reaches no side grasp from
 
 
 @dataclass
@@ -176,6 +179,8 @@ def abstract(scene: Scene, grid: Grid) -> Abstraction:
         if o.name not in cell_of:
             continue
         for d in DIRECTIONS:
+            if d in o.unreachable:
+                continue  # neither free nor to be cleared: no plan takes it from there
             chain = blockers(cell_of[o.name], d, occupant, grid, exclude=o.name)
             if not chain:
                 facts.add((f"{d}_free", o.name))
