@@ -9,6 +9,11 @@ task:
   lift_height: 0.026
   top_max_tilt_deg: 30.0
   side_max_tilt_deg: 30.0
+  side_centre_offset: null
+  side_centre_floor: 0.016
+  type_at_closing: false
+  side_closing_max_tilt_deg: null
+  lift_upright_max_deg: null
   reward_place: 0.1
   n_place: 10
   zone_distance: 0.2
@@ -17,43 +22,75 @@ task:
   zone_max_height: 0.15
   upright_max_deg: 10.0
   place_shaping: 2.0
-  grasp_states: data/grasp_states/scripted
+  hold_grip: true
+  push_diameter:
+  - 0.06
+  - 0.08
+  push_distance:
+  - 0.08
+  - 0.15
+  n_push: 10
+  reward_push: 0.1
+  push_shaping: 5.0
+  push_aim_shaping: 0.0
+  push_tip_deg: 30.0
+  push_lift_limit: 0.01
+  grasp_states: skills/place/grasp_states
   stage_phases:
     random_height:
-    - name: ppo_bc_route
-      frames: 1000000
+    - name: ppo_gail_bc
+      frames: 20000000
+      lr: 0.00025
+      gail: true
+      bc: true
+    - name: ppo_gail_1
+      frames: 20000000
       lr: 5.0e-05
+      gail: true
+      bc: false
+    embodiment:
+    - name: critic_warmup
+      frames: 192000
+      lr: 0.0001
+      gail: false
+      bc: false
+      actor: false
+    - name: ppo_bc_embodiment
+      frames: 1008000
+      lr: 3.0e-05
       gail: false
       bc: true
   stage_init_from:
     random_height: null
-  grasp_policy: runs/skills_route/grasp_and_lift
+    embodiment: skills/place
+  grasp_policy: null
 stage:
-  name: random_height
+  name: embodiment
   object_height:
   - 0.03
   - 0.14
   phases:
-  - name: ppo_gail_1
-    frames: 20000000
-    lr: 5.0e-05
-    gail: true
+  - name: critic_warmup
+    frames: 192000
+    lr: 0.0001
+    gail: false
     bc: false
-  - name: ppo_gail_2
-    frames: 20000000
-    lr: 1.0e-05
-    gail: true
-    bc: false
+    actor: false
+  - name: ppo_bc_embodiment
+    frames: 1008000
+    lr: 3.0e-05
+    gail: false
+    bc: true
+    actor: true
   lessons: []
   focus:
     object_height:
-    - 0.08
-    - 0.08
-    fraction: 0.0
+    - 0.11
+    - 0.14
+    fraction: 0.5
     grasp_types:
     - top
-    - side
-  init_from: latest:grasp/fixed_height
+  init_from: skills/starts/grasp_and_lift_floating
 env:
   physics:
     timestep: 0.005
@@ -76,6 +113,11 @@ env:
     - 0.03
     - 0.38
     spawn_clearance: 0.01
+    overhead_fraction: 0.0
+    overhead_clearance:
+    - 0.05
+    - 0.12
+    overhead_radius: 0.06
     object_low:
     - -0.3
     - -0.1485
@@ -94,13 +136,66 @@ env:
     object_diameter:
     - 0.03
     - 0.04
+    object_box_fraction: 0.0
     object_mass:
     - 0.5
     - 1.0
     object_friction: 0.6
+    rim_fraction: 0.0
+    rim_height:
+    - 0.02
+    - 0.035
+    rim_distance:
+    - 0.1
+    - 0.2
+    own_body_papers_world: false
+    tabletop_objects: []
+    tabletop_fraction: 0.0
   grasp_signal:
     force_threshold: 5.0
     release_patience: 3
+  embodiment:
+    enabled: false
+    pad_half_width:
+    - 0.008
+    - 0.0125
+    pad_half_length:
+    - 0.008
+    - 0.02
+    palm_half_x:
+    - 0.045
+    - 0.11
+    palm_half_y:
+    - 0.02
+    - 0.04
+    depth_margin:
+    - 0.002
+    - 0.04
+    pad_friction:
+    - 0.6
+    - 1.2
+    finger_force:
+    - 35.0
+    - 80.0
+    hand_mass:
+    - 0.6
+    - 1.6
+    weld_timeconst:
+    - 0.02
+    - 0.03
+    wrist_radius:
+    - 0.0
+    - 0.0
+    wrist_length:
+    - 0.0
+    - 0.0
+    finger_travel:
+    - 0.025
+    - 0.025
+    point_pad_fraction: 0.3
+    training_fraction: 0.0
+  velocity: instantaneous
+  observe_hand: false
 render:
   width: 640
   height: 480
@@ -112,7 +207,7 @@ demos:
   top_fraction: 0.5
   keep_failures: false
   append: false
-  max_attempts: 0
+  max_attempts: null
   style:
     speed: 0.0045
     speed_jitter: 0.2
@@ -122,6 +217,13 @@ demos:
     - 2
     - 8
     hold_after_grasp: 3
+  teleop:
+    width: 1024
+    height: 720
+    camera: front
+    lead: 0.02
+    banner_seconds: 1.5
+    real_time: true
 algo:
   ppo:
     clip: 0.2
@@ -151,19 +253,45 @@ algo:
     minibatch: 512
     epochs: 3
     batches_per_update: 0
-  demos: data/demos/place_scripted_200
+  demos: /work/runs/place_seed1/place_demos200
+  update_dtype: auto
 collector:
+  backend: local
   num_envs: 16
+  workers: 2
   frames_per_batch: 16000
   max_grad_norm: 0.0
+  ray:
+    address: null
+    collectors: 2
+    cpus_per_collector: 1.0
+    connect_timeout_s: 15.0
 logger:
   progress: true
   checkpoint_every: 1
-  snapshot_every: 8
+  snapshot_every: 0
 preset:
   name: default
-  phase_frames: 1000000
+  phase_frames: null
+  max_phase_frames: null
 resume: false
-init_from: runs/place_s72/final.pt
-seed: 0
+overwrite: false
+init_from: null
+seed: 21
 num_envs: 1
+recipe:
+  name: null
+  skill: null
+  grasp_skill: '{out}/grasp_and_lift'
+  chain: []
+  select_episodes: 200
+  select_seeds: 2
+  select_first_seed: 100
+  select_grasp_types:
+  - top
+  - side
+  evaluate_episodes: 200
+  evaluate_seeds: 5
+  max_grasp_states: null
+  max_demos: null
+out: null
