@@ -229,17 +229,34 @@ class Opener:
 
 
 @pytest.mark.slow
-def test_place_opens_when_the_skill_says_so_and_the_drop_is_read_back():
+@pytest.mark.parametrize("hold", [True, False])
+def test_place_keeps_the_hand_closed_only_if_trained_so_and_a_drop_is_read_back(tmp_path, hold):
+    """A place skill trained with task.hold_grip (the packaged one) keeps the hand closed as in
+    its training world whatever its C; one trained without opens when C says so."""
+    import shutil
+
+    import yaml
+
     from vdemo.deploy.episode import make_policies, run_episode
     from vdemo.deploy_config import compose_deploy_config
 
-    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted"])
+    skills = tmp_path / "skills"
+    shutil.copytree(ROOT / "skills", skills, ignore=shutil.ignore_patterns("*.csv", "*.png", "*.onnx"))
+    config = skills / "place" / "config.yaml"
+    trained = yaml.safe_load(config.read_text())
+    assert trained["task"]["hold_grip"]  # the packaged place skill
+    trained["task"]["hold_grip"] = hold
+    config.write_text(yaml.safe_dump(trained))
+    cfg = compose_deploy_config(["task=pick_and_place", "object=cylinder", "mode=top", "policy=scripted",
+                                 f"skills={skills}"])
     policies = make_policies(cfg, 0)
     policies["place"] = Opener(policies["place"])
     result = run_episode(cfg, policies=policies)
     place = next(o for o in result["outcomes"] if o.step.startswith("place"))
-    assert not place.success and not result["success"] and place.reason == "dropped"
-    assert result["runtime"].held is None  # out of the hand: a replan must not plan from holding
+    assert place.success == hold and result["success"] == hold
+    if not hold:
+        assert place.reason == "dropped"
+        assert result["runtime"].held is None  # out of the hand: a replan must not plan from holding
 
 
 def test_pick_and_place_table_reports_task_success_with_replans():
