@@ -309,6 +309,11 @@ class Robot:
         """The same for the ee_body orientation ``body_quat``."""
         return -(geo.quat_to_mat(body_quat) @ self._R_body_train)[:, 2]
 
+    def closing_axis_of(self, body_quat: np.ndarray) -> np.ndarray:
+        """The direction the fingers close along (the training frame's x) for the ee_body
+        orientation ``body_quat``."""
+        return (geo.quat_to_mat(body_quat) @ self._R_body_train)[:, 0]
+
     def body_quat_from_train(self, q_train: np.ndarray) -> np.ndarray:
         """ee_body orientation whose training-frame orientation is ``q_train``."""
         R = geo.quat_to_mat(q_train) @ self._R_body_train.T

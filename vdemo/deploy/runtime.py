@@ -474,7 +474,7 @@ class Runtime:
     def _closing_axis(self, body_quat: np.ndarray | None = None) -> np.ndarray:
         if body_quat is None:
             return geo.quat_to_mat(self.robot.train_frame_quat())[:, 0]
-        return (geo.quat_to_mat(body_quat) @ self.robot._R_body_train)[:, 0]
+        return self.robot.closing_axis_of(body_quat)
 
     def _level_side_errors(self, obj: str, body_quat: np.ndarray | None = None, start=None) -> list[float]:
         """The IK's error (on the robot alone, from the arm's joints or ``start``) at the
