@@ -7,11 +7,11 @@ naming the offending key. ``load_config`` composes the same tree from Python (te
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
 from vdemo.recipe_config import RecipeConfig
 
@@ -571,10 +571,6 @@ def _embodiment(cfg: DictConfig) -> None:
 def reject_unknown_keys(cfg, where: str = "") -> None:
     """Hydra's ``+key=value`` adds a key even under a typed node, where nothing would read it:
     raise ``ConfigError`` naming the first key that no schema field holds."""
-    from dataclasses import is_dataclass
-
-    from omegaconf import ListConfig
-
     if isinstance(cfg, ListConfig):
         for i in range(len(cfg)):
             reject_unknown_keys(cfg._get_node(i), f"{where}{i}.")

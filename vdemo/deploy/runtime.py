@@ -122,11 +122,15 @@ class Runtime:
         pickUp starts on a side the arm reaches (``_side_pickup_start``), so a plan that had
         cleared the other side sent the hand into the obstacles it left (traced: 5 of the
         Gen3's 50 clear-and-place episodes). Found once per object position."""
-        if self.robot is None or self.grid.index(*self.object_xyz(obj)[:2]) is None:
+        if self.robot is None:
             return frozenset()
-        key = (obj, *np.round(1000 * self.object_xyz(obj)[:2]).astype(int).tolist())
+        xy0 = self.object_xyz(obj)[:2]
+        cell = self.grid.index(*xy0)
+        if cell is None:
+            return frozenset()
+        key = (obj, *np.round(1000 * xy0).astype(int).tolist())
         if key not in self._unreachable:
-            r, c = self.grid.index(*self.object_xyz(obj)[:2])
+            r, c = cell
             down, tol = self.down_quat(), self.cfg.motion.reach_tolerance
             reached = {}
             for side, dc in (("left", 1), ("right", -1)):
