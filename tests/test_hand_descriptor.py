@@ -117,7 +117,7 @@ def test_weights_of_another_size_are_refused_naming_init_from():
 
 
 def test_robots_name_their_hand_body_and_a_missing_one_is_named():
-    for name, hand in (("panda", "panda"), ("gen3_2f85", "robotiq_2f85"), ("panda_2f85", "robotiq_2f85")):
+    for name, hand in (("panda", "panda"), ("gen3_2f85", "gen3_2f85"), ("panda_2f85", "robotiq_2f85")):
         assert compose_robot_config(name).hand_body == hand
     bad = OmegaConf.merge(compose_robot_config("panda"), {"hand_body": "pandas"})
     with pytest.raises(ConfigError, match=r"robot.hand_body='pandas': no file conf/hand_body/pandas.yaml; known: gen3_2f85, panda, robotiq_2f85"):

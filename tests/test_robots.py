@@ -162,6 +162,8 @@ def test_one_ik_solve_moves_no_joint_faster_than_the_velocity_limit():
     ({"finger_pads": [{"body": "a"}, {"body": "b"}]}, r"robot\.finger_pads\.0: give one"),
     ({"closing_axis": [0, 0, 0]}, r"robot\.closing_axis"),
     ({"gripper_stroke_time": 0.0}, r"robot\.gripper_stroke_time=0\.0 must be > 0"),
+    ({"arm_armature": [0.1, 0.1]}, r"robot\.arm_armature=\[0\.1, 0\.1\]: one value >= 0 per arm joint \(7\)"),
+    ({"arm_armature": [0.1] * 6 + [-0.1]}, r"robot\.arm_armature=.*: one value >= 0 per arm joint"),
 ])
 def test_robot_values_that_cannot_work_fail_before_any_model_loads(edit, match):
     with pytest.raises(ConfigError, match=match):
@@ -219,6 +221,34 @@ def test_a_scripted_pick_and_place_succeeds_on_each_robot(name):
                                  "policy=scripted", "seed=0"])
     result = run_episode(cfg)
     assert result["success"], [(o.step, o.reason) for o in result["outcomes"]]
+
+
+@pytest.mark.slow
+def test_the_gen3s_wrist_passes_its_singularity_without_a_jump_with_the_armature():
+    """Menagerie's Gen3 has no armature: carrying a side-held cube (deploy seed 2004) joint 6
+    passed 0, where joints 5 and 7 line up, and joint 5 jumped 1.75 rad within one decision,
+    throwing the cube out of the hand. With the motors' reflected inertia (robot.arm_armature)
+    the joints follow their targets and the episode succeeds."""
+    from vdemo.deploy.episode import run_episode
+    from vdemo.deploy_config import compose_deploy_config
+
+    args = ["robot=gen3_2f85", "task=pick_and_place", "object=cube", "mode=lat", "seed=2004"]
+    step, result = {}, {}
+    for armature in ("null", "[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"):
+        last, jump = [None], [0.0]
+
+        def on_step(rt):
+            q = rt.data.qpos[rt.robot.ids.arm_qpos].copy()
+            if last[0] is not None:
+                jump[0] = max(jump[0], float(np.abs(q - last[0]).max()))
+            last[0] = q
+
+        result[armature] = run_episode(compose_deploy_config(args + [f"robot.arm_armature={armature}"]),
+                                       on_step=on_step)["success"]
+        step[armature] = jump[0]
+    assert compose_robot_config("gen3_2f85").arm_armature == [0.1] * 7
+    assert step["null"] > 1.0 and not result["null"], (step, result)
+    assert step["[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"] < 0.2 and result["[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"], (step, result)
 
 
 @pytest.mark.parametrize("name", ["panda", "panda_2f85"])

@@ -92,6 +92,10 @@ class RobotConfig:
     arm_actuators: list[str] = MISSING
     home_key: str = MISSING
     max_joint_velocity: float = MISSING  # rad/s, mink velocity limit per arm joint
+    # kg m^2 per arm joint: the motors' rotor inertia seen through the gear, for a model that
+    # omits it (None: as the model has it). Without it a wrist whose two roll axes line up has a
+    # mode that turns only the link between them, too light for the servos at the physics step
+    arm_armature: list[float] | None = None
     gravity_compensation: bool = False
     # MuJoCo filters a body's contacts with its parent only when the parent moves; an arm whose
     # fixed base mesh overlaps its first link (Menagerie's Gen3) needs the pair excluded
@@ -128,6 +132,9 @@ def validate_robot(rcfg: DictConfig, key: str = "robot") -> None:
         raise ConfigError(f"{k('arm_joints')} and {k('arm_actuators')} must list one actuator per joint")
     if rcfg.max_joint_velocity <= 0:
         raise ConfigError(f"{k('max_joint_velocity')}={rcfg.max_joint_velocity} must be > 0")
+    arm = rcfg.arm_armature
+    if arm is not None and (len(arm) != len(rcfg.arm_joints) or any(v < 0 for v in arm)):
+        raise ConfigError(f"{k('arm_armature')}={list(arm)}: one value >= 0 per arm joint ({len(rcfg.arm_joints)})")
     if rcfg.gripper_open == rcfg.gripper_closed:
         raise ConfigError(f"{k('gripper_open')} and {k('gripper_closed')} must differ")
     if rcfg.gripper_stroke_time is not None and rcfg.gripper_stroke_time <= 0:

@@ -29,6 +29,11 @@ arm_joints: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6, joint_7]
 arm_actuators: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6, joint_7]
 home_key: home                # the arm's key; attach appends the gripper's joints at 0 (open)
 max_joint_velocity: 1.5
+# Menagerie's Gen3 has no armature (its Panda has 0.1 on every joint; mjlab's Gen3 takes 0.1
+# too). Without it, where joint 6 passes 0 (joints 5 and 7 in line) the link between them
+# took a 0.4 rad jump within one 2 ms physics step and threw a side-held cube out of the
+# hand during the carry (traced on deploy seed 2004).
+arm_armature: [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
 gravity_compensation: true    # as Kinova's controller does
 exclude_base_contacts: true  # the base_link and shoulder_link meshes overlap
 # Silicone pads touch an object along a line, not at a point: torsional friction as for a line
@@ -41,4 +46,6 @@ pad_contact: {condim: 4, torsional_friction: 0.007}
 joint_couplings:
   - {joint: right_spring_link_joint, to: right_driver_joint}
   - {joint: left_spring_link_joint, to: left_driver_joint}
-hand_body: robotiq_2f85      # conf/hand_body/robotiq_2f85.yaml: what a skill observing the hand sees
+# conf/hand_body/gen3_2f85.yaml: the 2F-85 and the Gen3 wrist behind it, as measured from the
+# model (what a skill observing the hand sees)
+hand_body: gen3_2f85

@@ -60,8 +60,8 @@ def _found(thing, rcfg, key: str, value, where: str):
 
 def load_robot_spec(rcfg) -> mujoco.MjSpec:
     """The robot as one MjSpec: the arm model, with the gripper model attached at the mount
-    site when the config names one; the IK site, gravity compensation, servoed torque motors
-    and the gripper's actuator and pad overrides applied."""
+    site when the config names one; the IK site, gravity compensation, servoed torque motors,
+    the arm's armature, and the gripper's actuator and pad overrides applied."""
     arm_name = f"{rcfg.arm.menagerie}/{rcfg.arm.entry}"
     spec = menagerie_spec(rcfg.arm.menagerie, rcfg.arm.entry, rcfg.name)
     hand_name = arm_name
@@ -84,6 +84,9 @@ def load_robot_spec(rcfg) -> mujoco.MjSpec:
             if parent is not None and parent.name and parent.parent is not None and parent.parent.name == "world":
                 spec.add_exclude(bodyname1=parent.name, bodyname2=b.name)
     _servo_arm(spec, rcfg, arm_name)
+    if rcfg.arm_armature is not None:
+        for i, (joint, value) in enumerate(zip(rcfg.arm_joints, rcfg.arm_armature)):
+            _found(spec.joint(joint), rcfg, f"arm_joints.{i}", joint, arm_name).armature = float(value)
     act = _found(spec.actuator(part(rcfg, rcfg.gripper_actuator)), rcfg, "gripper_actuator", rcfg.gripper_actuator,
                  hand_name)
     if rcfg.gripper_gain is not None:
