@@ -53,4 +53,8 @@ runtime:
   release:                    # the release primitive
     decisions: 10
     retreat_distance: 0.08    # release backs the hand out this far along its approach axis
+    # ... at this speed (m per decision; moves: 0.01): the open fingers pass the object just let
+    # go within a centimetre, and at a move's speed the Gen3's hand swung 13 mm off its line and
+    # tipped a released bottle out of the box (deploy seed 2007, clear-and-place)
+    retreat_speed: 0.005
     rise_limit: 0.026         # release fails if the object rose this far with the hand

@@ -74,6 +74,35 @@ def test_release_backs_the_hand_out_along_its_approach_axis():
     assert np.linalg.norm(moved) < rt.cfg.release.retreat_distance + 2 * rt.cfg.motion.reach_tolerance
 
 
+def test_release_backs_out_at_its_retreat_speed():
+    """At a move's speed (1 cm a decision) the Gen3's open fingers swung into a bottle just let
+    go and tipped it out of the box; the retreat goes at ``release.retreat_speed``."""
+    rt = _runtime()
+    steps = []
+    rt.on_step = lambda r: steps.append(r.robot.site_pose()[0])
+    ok, _ = rt.open_gripper("target")
+    rel = rt.cfg.release
+    retreat = steps[-int(np.ceil(rel.retreat_distance / rel.retreat_speed)):]  # after the opening's decisions
+    speeds = np.linalg.norm(np.diff(retreat, axis=0), axis=1)
+    assert ok and rel.retreat_speed < rt.cfg.motion.move_speed
+    assert speeds.max() < 2.0 * rel.retreat_speed  # min-jerk: the peak is 1.9x the mean
+    assert np.linalg.norm(steps[-1] - steps[-len(retreat)]) > 0.5 * rel.retreat_distance
+
+
+@pytest.mark.slow
+def test_a_bottle_let_go_in_the_box_stays_there_while_the_gen3_backs_out():
+    """Deploy seed 2007 (clear-and-place, 5 obstacles): every operator succeeded and the bottle
+    lay off the table at the end, tipped out of the box as the hand backed out at 1 cm a
+    decision; at release.retreat_speed it stays in the box."""
+    from vdemo.deploy.episode import run_episode
+    from vdemo.deploy_config import compose_deploy_config
+
+    args = ["task=clear_and_place", "robot=gen3_2f85", "obstacles=5", "seed=2007"]
+    assert run_episode(compose_deploy_config(args))["success"]
+    fast = run_episode(compose_deploy_config(args + ["runtime.release.retreat_speed=0.01"]))
+    assert not fast["success"] and not fast["failed_operator"]  # every step succeeded
+
+
 def test_release_fails_when_the_object_rises_with_the_hand():
     rt = _runtime()
     heights = iter([0.05, 0.05 + 2 * rt.cfg.release.rise_limit])

@@ -67,6 +67,7 @@ class PlaceConfig:
 class ReleaseConfig:
     decisions: int = MISSING
     retreat_distance: float = MISSING
+    retreat_speed: float = MISSING  # m per decision
     rise_limit: float = MISSING
 
 
@@ -199,7 +200,7 @@ def validate_runtime(cfg: DictConfig) -> None:
     r = "runtime"
     _positive(cfg, *(f"{r}.motion.{k}" for k in ("move_speed", "carry_speed", "turn_speed_deg", "turn_tolerance_deg",
                                                  "reach_tolerance", "approach_height", "carry_height")))
-    _positive(cfg, f"{r}.place.drop_distance")
+    _positive(cfg, f"{r}.place.drop_distance", f"{r}.release.retreat_speed")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
               f"{r}.motion.arm_table_clearance",
               f"{r}.pick.approach_clearance", f"{r}.pick.side_from_front",

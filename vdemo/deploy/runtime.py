@@ -625,17 +625,20 @@ class Runtime:
 
     def open_gripper(self, obj: str):
         """The ``release`` primitive: open, then back the hand out along its approach axis
-        (straight up for a top grasp): lifting straight up out of a side grasp of a glass's stem catches the bowl. Fails if
-        the object rose with the hand above where it was held (read before the hand opens: an
-        obstacle let go over the disposal point has reached the floor by then, and settling
-        there it once counted as a rise)."""
+        (straight up for a top grasp; lifting straight up out of a side grasp of a glass's stem
+        catches the bowl) at ``release.retreat_speed``. Fails if the object rose with the hand
+        above where it was held (read before the hand opens: an obstacle let go over the
+        disposal point has reached the floor by then, and settling there it once counted as a
+        rise)."""
         z0 = self.object_xyz(obj)[2]
         self._grip(False)
         self.held = None
         pos, _ = self.robot.site_pose()
         keep = self._hand_quat()
         approach = -geo.quat_to_mat(self.robot.train_frame_quat())[:, 2]
-        self.move_to_pose(pos - self.cfg.release.retreat_distance * approach, keep, max_decisions=40)
+        rel = self.cfg.release
+        self.move_to_pose(pos - rel.retreat_distance * approach, keep, speed=rel.retreat_speed,
+                          max_decisions=int(np.ceil(rel.retreat_distance / rel.retreat_speed)) + 20)
         if self.object_xyz(obj)[2] - z0 > self.cfg.release.rise_limit:
             return False, "object rose with the hand"
         return True, ""
