@@ -234,7 +234,7 @@ def test_the_gen3s_wrist_passes_its_singularity_without_a_jump_with_the_armature
 
     args = ["robot=gen3_2f85", "task=pick_and_place", "object=cube", "mode=lat", "seed=2004"]
     step, result = {}, {}
-    for armature in ("null", "[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"):
+    for label, armature in (("none", "null"), ("0.1", "[0.1,0.1,0.1,0.1,0.1,0.1,0.1]")):
         last, jump = [None], [0.0]
 
         def on_step(rt):
@@ -243,12 +243,12 @@ def test_the_gen3s_wrist_passes_its_singularity_without_a_jump_with_the_armature
                 jump[0] = max(jump[0], float(np.abs(q - last[0]).max()))
             last[0] = q
 
-        result[armature] = run_episode(compose_deploy_config(args + [f"robot.arm_armature={armature}"]),
-                                       on_step=on_step)["success"]
-        step[armature] = jump[0]
+        result[label] = run_episode(compose_deploy_config(args + [f"robot.arm_armature={armature}"]),
+                                    on_step=on_step)["success"]
+        step[label] = jump[0]
     assert compose_robot_config("gen3_2f85").arm_armature == [0.1] * 7
-    assert step["null"] > 1.0 and not result["null"], (step, result)
-    assert step["[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"] < 0.2 and result["[0.1,0.1,0.1,0.1,0.1,0.1,0.1]"], (step, result)
+    assert step["none"] > 1.0 and not result["none"], (step, result)
+    assert step["0.1"] < 0.2 and result["0.1"], (step, result)
 
 
 @pytest.mark.parametrize("name", ["panda", "panda_2f85"])
