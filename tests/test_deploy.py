@@ -69,6 +69,49 @@ def test_adapter_observation_layouts_equal_training(scene):
     assert np.allclose(grasp.target_pos - before, [0.005, 0, 0])
 
 
+def test_adapter_clamps_the_targets_height_to_the_training_region(scene):
+    """The training env clamps P_target to its region; so does the adapter, in height: a hand
+    held up by an object keeps its target at the table top however long the skill pushes down,
+    and a skill's terms carry its training region's heights."""
+    robot, model, data, obj = scene
+    frame = SkillFrame((0.5, 0.0), 0.0)
+    kwargs = dict(layout="grasp", obj="target", half_extents=obj.half_extents, grasp_type="top", frame=frame,
+                  max_translation=0.01, max_rotation_deg=1.0, control_timestep=0.05)
+    down = np.array([0, 0, -0.01, 1, 0, 0, 0, 0], np.float32)
+    clamped, free = SkillAdapter(robot, model, data, target_height=(0.0, 0.5), **kwargs), SkillAdapter(robot, model, data, **kwargs)
+    start = clamped.target_pos[2]
+    steps = int(start / 0.01) + 5
+    for _ in range(steps):
+        clamped.apply(down)
+    assert clamped.target_pos[2] == 0.0
+    for _ in range(steps):
+        free.apply(down)
+    assert free.target_pos[2] < -0.03  # without the floor it runs on below the table
+    up = SkillAdapter(robot, model, data, target_height=(-1.0, 0.3), **kwargs)  # starts where free left the arm
+    for _ in range(int((0.3 - up.target_pos[2]) / 0.01) + 5):
+        up.apply(-down)
+    assert up.target_pos[2] == pytest.approx(0.3)
+
+
+def test_a_skills_terms_carry_its_training_regions_heights():
+    from vdemo.deploy.runtime import Runtime
+    from vdemo.deploy_config import compose_deploy_config, compose_plan_config
+    from vdemo.skills.repository import build_domain
+
+    from types import SimpleNamespace
+
+    from vdemo.envs.embodiment import load_hand_body
+
+    _, repo = build_domain(compose_plan_config(["domain=pick_and_place"]).domain, ROOT / "skills")
+    arm = SimpleNamespace(hand_body=load_hand_body("panda"), cfg=SimpleNamespace(name="panda"))
+    rt = Runtime(compose_deploy_config([]).runtime, arm, None, None, None, {}, (0.0, 0.0), {}, repository=repo)
+    for op in ("pickUp", "place"):
+        trained = rt.trained(op)
+        terms = rt._skill_terms(trained)
+        assert terms["target_height"] == (trained.env.world.region_low[2], trained.env.world.region_high[2]) == (0.0, 0.5)
+        assert terms["max_translation"] == trained.env.action.max_translation
+
+
 def test_adapter_decision_mean_velocities_are_the_hands_displacement(scene):
     """A skill trained with env.velocity=decision_mean sees the arm's last decision's
     displacement over its duration, in the skill frame; zero on the operator's first decision."""

@@ -26,7 +26,29 @@ def _body(physics):
             "pad_friction": m.geom_friction[pad, 0], "finger_force": m.actuator_forcerange[act, 1],
             "hand_mass": m.body_mass[ids["base"]], "weld_timeconst": m.eq_solref[ids["weld"], 0],
             "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID, **_wrist(m, ids["wrist"]),
-            "finger_travel": _travel(m, ids)}
+            "finger_travel": _travel(m, ids), **_links(physics)}
+
+
+def _corners(physics, g):
+    """Geom ``g``'s box corners in the gripper base's frame."""
+    d, ids = physics.data.ptr, physics._ids()
+    size = physics.model.ptr.geom_size[g]
+    local = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)]) * size
+    world = local @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+    base = ids["base"]
+    return (world - d.xpos[base]) @ d.xmat[base].reshape(3, 3)
+
+
+def _links(physics):
+    """The right inner link as placed: how far it reaches inside the right pad's face, and how
+    far above the pad's top its lowest point is (0, 0 for a world without links or hidden ones)."""
+    m, ids = physics.model.ptr, physics._ids()
+    link = ids["inner_links"][1]
+    if link < 0 or m.geom_rgba[link, 3] == 0:
+        return {"link_inset": 0.0, "link_gap": 0.0}
+    mujoco.mj_kinematics(m, physics.data.ptr)
+    pad, plate = _corners(physics, ids["right_pad"]), _corners(physics, link)
+    return {"link_inset": pad[:, 0].min() - plate[:, 0].min(), "link_gap": plate[:, 2].min() - pad[:, 2].max()}
 
 
 def _travel(m, ids):
@@ -50,7 +72,7 @@ def test_draws_stay_in_their_ranges_and_follow_the_seed(make_cfg, task):
     bodies = [_body(_reset(cfg, seed).physics) for seed in range(12)]
     for body in bodies:
         for key, value in body.items():
-            if key != "point":
+            if key != "point" and not (key == "link_gap" and body["link_inset"] == 0):  # no links: no gap
                 lo, hi = ranges[key]
                 assert lo - 1e-9 <= value <= hi + 1e-9, key
     assert len({round(float(b["palm_half_x"]), 6) for b in bodies}) == len(bodies)  # every episode a new hand

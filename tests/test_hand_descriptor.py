@@ -193,7 +193,7 @@ def test_a_robot_without_a_hand_body_is_refused_at_the_start(tmp_path):
         Runtime(dcfg, arm, None, None, None, {}, (0.0, 0.0), {"pickUp": object()}, repository=repo)
     arm.hand_body = load_hand_body("panda")
     rt = Runtime(dcfg, arm, None, None, None, {}, (0.0, 0.0), {"pickUp": object()}, repository=repo)
-    assert np.array_equal(rt._observes(rt.trained("pickUp"))["hand"], hand_descriptor(arm.hand_body))
+    assert np.array_equal(rt._skill_terms(rt.trained("pickUp"))["hand"], hand_descriptor(arm.hand_body))
 
 
 def test_a_skill_whose_weights_and_config_disagree_on_the_hand_is_refused(tmp_path):

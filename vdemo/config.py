@@ -148,6 +148,11 @@ class EmbodimentConfig:
     # how far each finger opens (m): the training gripper's Hand-E 0.025 (50 mm), the Panda's
     # hand 0.04 (80 mm), the 2F-85 0.0425 (85 mm); a glass's bowl (64-80 mm) fits only the arms'
     finger_travel: list[float] = field(default_factory=lambda: [0.025, 0.025])
+    # inner links behind the pads that reach in over the object (0: none, the training
+    # gripper's own and the Panda's): the 2F-85's spring links sit 12 mm above its pads' top
+    # and reach 9-16 mm inside their faces, where a glass's rim lands (docs/results.md)
+    link_inset: list[float] = field(default_factory=lambda: [0.0, 0.0])  # m inward of the pad's face
+    link_gap: list[float] = field(default_factory=lambda: [0.012, 0.012])  # m above the pad's top
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
     # share of episodes with the training gripper's own body, not drawn: a fine-tune that
     # saw only drawn bodies lost success on the training gripper (docs/results.md)
@@ -558,6 +563,8 @@ def _embodiment(cfg: DictConfig) -> None:
     _interval(cfg, f"{key}.wrist_radius", 0.0, 0.1)
     _interval(cfg, f"{key}.wrist_length", 0.0, 0.2)
     _interval(cfg, f"{key}.finger_travel", 0.01, 0.06)
+    _interval(cfg, f"{key}.link_inset", 0.0, 0.03)
+    _interval(cfg, f"{key}.link_gap", 0.0, 0.05)
     e = cfg.env.embodiment
     if (e.wrist_radius[0] > 0) != (e.wrist_length[0] > 0) or (e.wrist_radius[1] > 0) != (e.wrist_length[1] > 0):
         raise ConfigError(f"{key}.wrist_radius={list(e.wrist_radius)} and {key}.wrist_length={list(e.wrist_length)}: "

@@ -21,3 +21,8 @@ wrist_radius: 0.08
 wrist_length: 0.2
 # the fingers open 85 mm (Robotiq's stroke), 0.0425 m each
 finger_travel: 0.0425
+# the spring links (measured on Menagerie's collision hulls, the hand open): their underside
+# 12 mm above the pads' top and 5 mm outside their faces, 9 mm inside at 16 mm, 11 at 19,
+# 16 at 25; the plate from 12 mm, rising inward at 30 deg, to 16 mm inside the faces
+link_inset: 0.016
+link_gap: 0.012

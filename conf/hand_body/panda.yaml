@@ -22,3 +22,6 @@ wrist_radius: 0.044
 wrist_length: 0.06
 # the fingers open 0.04 m each (Menagerie's finger joints 0-0.04: 80 mm)
 finger_travel: 0.04
+# no inner links: the Panda's fingers are straight plates behind their pads
+link_inset: 0.0
+link_gap: 0.0

@@ -44,7 +44,8 @@ class SkillFrame:
 class SkillAdapter:
     def __init__(self, robot, model, data, *, layout: str, obj: str, half_extents, grasp_type: str | None = None,
                  zone_world=None, frame: SkillFrame, max_translation: float, max_rotation_deg: float,
-                 control_timestep: float, velocity: str = "instantaneous", hand=None):
+                 control_timestep: float, target_height: tuple[float, float] | None = None,
+                 velocity: str = "instantaneous", hand=None):
         self.robot, self.model, self.data = robot, model, data
         self.layout = layout_for(layout, hand is not None)
         self.hand = hand  # the skill's hand descriptor of this robot, when it observes one
@@ -55,6 +56,8 @@ class SkillAdapter:
         self.zone = None if zone_world is None else frame.pos_in(zone_world)
         self.frame = frame
         self.max_t, self.max_r = max_translation, np.deg2rad(max_rotation_deg)
+        # the training region's floor and ceiling for P_target (None: unclamped)
+        self.target_height = target_height
         self.substeps = max(1, round(control_timestep / model.opt.timestep))
         self.dt = control_timestep
         self.closing = robot.gripper_commanded_closed()  # a held object starts with G = 1
@@ -97,9 +100,16 @@ class SkillAdapter:
 
     # ---- action ----------------------------------------------------------------------
     def apply(self, action: np.ndarray) -> float:
-        """One decision: move the target as the training env does, solve IK, step physics."""
+        """One decision: move the target as the training env does, solve IK, step physics.
+        The target's height is clamped to the training region's, as there: without the floor
+        a hand stopped on a glass's rim had its target run 0.3 m below the table, and the arm
+        pressed the rim down until the pads could not close on the bowl (docs/results.md).
+        The region's x and y are about the training table's centre, which has no counterpart
+        here, and are not applied."""
         dp, dq, close = process_action(action, self.max_t, self.max_r)
         self.target_pos = self.target_pos + dp
+        if self.target_height is not None:
+            self.target_pos[2] = min(max(self.target_pos[2], self.target_height[0]), self.target_height[1])
         q = geo.quat_mul(self.target_quat, dq)
         self.target_quat = q / np.linalg.norm(q)
         self.closing = close

@@ -301,11 +301,18 @@ class Runtime:
         period and success thresholds are the runtime's for that skill."""
         return self.repository.skills[op].training_config()
 
-    def _observes(self, trained) -> dict:
-        """What a skill's observation means, from its training config: its velocities, and with
-        ``env.observe_hand`` this robot's hand descriptor (``robot.hand_body``)."""
+    def _skill_terms(self, trained) -> dict:
+        """What a skill's action and observation mean, from its training config: M_P, M_theta,
+        the decision period, the target's height range (the training region's, in the skill
+        frame whose z is the table top), its velocities, and with ``env.observe_hand`` this
+        robot's hand descriptor (``robot.hand_body``)."""
         hand = hand_descriptor(self.robot.hand_body) if trained.env.observe_hand else None
-        return {"velocity": trained.env.velocity, "hand": hand}
+        w = trained.env.world
+        return {"max_translation": trained.env.action.max_translation,
+                "max_rotation_deg": trained.env.action.max_rotation_deg,
+                "control_timestep": trained.env.physics.control_timestep,
+                "target_height": (float(w.region_low[2]), float(w.region_high[2])),
+                "velocity": trained.env.velocity, "hand": hand}
 
     def _check_hand(self) -> None:
         """A robot without ``hand_body`` cannot run a skill that observes the hand: said at the
@@ -425,9 +432,7 @@ class Runtime:
             self.move_to_pose(start, quat)
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="grasp", obj=obj, half_extents=spec.half_extents,
                                grasp_type="top" if mode == "top" else "side", frame=self._frame(self.object_xyz(obj)[:2]),
-                               max_translation=trained.env.action.max_translation,
-                               max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
+                               **self._skill_terms(trained))
 
         missed = [0]
 
@@ -540,9 +545,7 @@ class Runtime:
         zone = np.array([*self.locations[loc2], box_floor_height()])
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="place", obj=obj, half_extents=spec.half_extents,
                                zone_world=zone, frame=self._frame(zone[:2]),
-                               max_translation=trained.env.action.max_translation,
-                               max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
+                               **self._skill_terms(trained))
         count, lost = [0], [0]
         grip_offset = self.object_xyz(obj) - self.robot.ee_point()
 
@@ -584,9 +587,7 @@ class Runtime:
         # the skill frame's origin midway between object and zone: both lie in its training area
         frame = self._frame(zone[:2], origin_xy=0.5 * (self.object_xyz(obj)[:2] + zone[:2]))
         adapter = SkillAdapter(self.robot, self.model, self.data, layout="push", obj=obj, half_extents=spec.half_extents,
-                               zone_world=zone, frame=frame, max_translation=trained.env.action.max_translation,
-                               max_rotation_deg=trained.env.action.max_rotation_deg,
-                               control_timestep=trained.env.physics.control_timestep, **self._observes(trained))
+                               zone_world=zone, frame=frame, **self._skill_terms(trained))
         count = [0]
 
         def done(a):

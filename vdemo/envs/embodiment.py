@@ -5,7 +5,7 @@ lowered the hand while still turning it and landed on the object, with its 17 mm
 closed off centre, and without the servo feed-forward the arms trailed their targets 2-4x
 further than the training gripper; with it they are stiffer than its soft weld, which stops
 on an object's top where an arm does not (docs/results.md). Drawing pad size and contact
-model, the palm behind the fingers, friction, grip force, hand mass, the fingers' opening and
+model, the palm behind the fingers and links reaching in over the object, friction, grip force, hand mass, the fingers' opening and
 the weld's time constant from ranges that cover the deployed hands makes the skill carry the transfer
 instead of runtime rules.
 
@@ -25,9 +25,14 @@ from omegaconf import OmegaConf
 
 from vdemo.config import HAND_BODIES, ConfigError, repo_path
 from vdemo.envs.observations import HAND_DESCRIPTOR
-from vdemo.robots.floating_gripper import FINGER_TRAVEL, PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE
+from vdemo.robots.floating_gripper import (
+    FINGER_TRAVEL, INNER_LINK_HALF_THICKNESS, INNER_LINK_HALF_WIDTH, INNER_LINK_HIDDEN, INNER_LINK_OUT,
+    INNER_LINK_SLOPE_DEG, PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE,
+)
 
 WRIST = ("wrist_radius", "wrist_length")
+LINKS = ("link_inset", "link_gap")
+_SLOPE = np.deg2rad(INNER_LINK_SLOPE_DEG)
 
 
 @dataclass(frozen=True)
@@ -45,6 +50,10 @@ class Embodiment:
     wrist_radius: float = 0.0  # a wrist behind the palm (0: none)
     wrist_length: float = 0.0
     finger_travel: float = FINGER_TRAVEL  # how far each finger opens (not observed: the grip is open or closed)
+    # inner links (not observed): how far each reaches inward of its pad's face (0: none), and
+    # how far above the pad's top its underside starts
+    link_inset: float = 0.0
+    link_gap: float = 0.0
 
     @property
     def usable_depth(self) -> float:
@@ -75,12 +84,14 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
     e = cfg.env.embodiment
     drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment)
-             if f.name not in ("point_pads", *WRIST, "finger_travel")}
+             if f.name not in ("point_pads", *WRIST, "finger_travel", *LINKS)}
     point = bool(random.uniform() < e.point_pad_fraction)
     if e.wrist_radius[1] > 0:  # drawn last and only when asked: the other draws keep their seeds
         drawn.update({f: float(random.uniform(*getattr(e, f))) for f in WRIST})
     low, high = e.finger_travel  # likewise: a fixed opening takes no draw
     drawn["finger_travel"] = float(low if low == high else random.uniform(low, high))
+    if e.link_inset[1] > 0:  # last, and only when asked, as the wrist
+        drawn.update({f: float(random.uniform(*getattr(e, f))) for f in LINKS})
     return Embodiment(**drawn, point_pads=point)
 
 
@@ -105,8 +116,9 @@ def load_hand_body(name: str, option: str = "hand") -> Embodiment:
             if not isinstance(value, bool):
                 raise ConfigError(f"{path}: point_pads={value!r} must be true or false")
         elif (isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0
-              or (value == 0 and key not in WRIST)):  # a wrist may be 0: none
-            raise ConfigError(f"{path}: {key}={value!r} must be a number > 0" + (" (or 0)" if key in WRIST else ""))
+              or (value == 0 and key not in (*WRIST, *LINKS))):  # a wrist or links may be 0: none
+            raise ConfigError(f"{path}: {key}={value!r} must be a number > 0"
+                              + (" (or 0)" if key in (*WRIST, *LINKS) else ""))
     return Embodiment(**{k: v if k == "point_pads" else float(v) for k, v in values.items()})
 
 
@@ -135,13 +147,23 @@ def read_embodiment(physics) -> Embodiment:
         finger_force=float(m.actuator_forcerange[ids["actuators"][0], 1]),
         hand_mass=float(m.body_mass[ids["base"]]), weld_timeconst=float(m.eq_solref[ids["weld"], 0]),
         point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID), **_wrist_of(m, ids["wrist"]),
-        finger_travel=physics.finger_travel())
+        finger_travel=physics.finger_travel(),
+        **_links_of(m, ids["inner_links"][1], pad_top=PAD_CENTER_Z + float(m.geom_size[pad, 2])))
 
 
 def _wrist_of(m, wrist: int) -> dict:
     if wrist < 0 or m.geom_size[wrist, 0] <= WRIST_INSIDE[0]:  # none, or inside the palm
         return {}
     return {"wrist_radius": float(m.geom_size[wrist, 0]), "wrist_length": float(2 * m.geom_size[wrist, 1])}
+
+
+def _links_of(m, link: int, pad_top: float) -> dict:
+    """The right link's inset and gap, inverted from its size and centre (``_apply_links``)."""
+    if link < 0 or m.geom_size[link, 0] <= INNER_LINK_HIDDEN:
+        return {}
+    run = 2 * m.geom_size[link, 0] * np.cos(_SLOPE)  # along the closing axis, from outside the face
+    centre_z = m.geom_pos[link, 2] - INNER_LINK_HALF_THICKNESS * np.cos(_SLOPE)
+    return {"link_inset": float(run - INNER_LINK_OUT), "link_gap": float(centre_z - run * np.tan(_SLOPE) / 2 - pad_top)}
 
 
 def apply_embodiment(physics, e: Embodiment) -> None:
@@ -162,6 +184,7 @@ def apply_embodiment(physics, e: Embodiment) -> None:
     m.geom_rbound[palm] = np.linalg.norm(palm_size)
     m.geom_aabb[palm] = [0, 0, 0, *palm_size]
     _apply_wrist(m, ids["wrist"], e, palm_top=m.geom_pos[palm, 2] + PALM_HALF[2])
+    _apply_links(m, ids["inner_links"], e, palm_centre=m.geom_pos[palm, 2])
     for a in ids["actuators"]:
         m.actuator_forcerange[a] = [-e.finger_force, e.finger_force]
         m.actuator_ctrlrange[a] = [0.0, e.finger_travel]
@@ -187,3 +210,37 @@ def _apply_wrist(m, wrist: int, e: Embodiment, palm_top: float) -> None:
     m.geom_rbound[wrist] = np.hypot(size[0], size[1])
     m.geom_aabb[wrist] = [0, 0, 0, size[0], size[0], size[1]]
     m.geom_rgba[wrist, 3] = float(on)
+
+
+def _apply_links(m, links: tuple[int, int], e: Embodiment, palm_centre: float) -> None:
+    """Each finger's inner link: a plate whose underside runs from ``INNER_LINK_OUT`` outside
+    the pad's face, ``link_gap`` above its top, inward and up at the slope to ``link_inset``
+    inside the face (in the finger's frame, whose x is 0 at the face). A body without links
+    puts them back inside the palm."""
+    if links[0] < 0:
+        if e.link_inset > 0:
+            raise ConfigError("this body has inner links, and the world was built without them "
+                              "(env.embodiment.link_inset must be > 0 when it is built)")
+        return
+    on = e.link_inset > 0
+    run = e.link_inset + INNER_LINK_OUT
+    half = np.array([run / np.cos(_SLOPE) / 2, INNER_LINK_HALF_WIDTH, INNER_LINK_HALF_THICKNESS])
+    base_z = PAD_CENTER_Z + e.pad_half_length + e.link_gap
+    for g, sign in zip(links, (-1.0, 1.0)):  # left, right: the finger opens along sign * x
+        if not on:
+            m.geom_size[g] = [INNER_LINK_HIDDEN] * 3
+            m.geom_pos[g] = [-sign * 0.02, 0.0, palm_centre]
+            m.geom_quat[g] = [1.0, 0.0, 0.0, 0.0]
+        else:
+            along = np.array([-sign * np.cos(_SLOPE), 0.0, np.sin(_SLOPE)])  # inward and up
+            upper = np.array([sign * np.sin(_SLOPE), 0.0, np.cos(_SLOPE)])  # the side away from the object
+            start = np.array([sign * INNER_LINK_OUT, 0.0, base_z])
+            m.geom_size[g] = half
+            m.geom_pos[g] = start + along * half[0] + upper * half[2]
+            quat = np.zeros(4)
+            mujoco.mju_mat2Quat(quat, np.column_stack([along, [0.0, 1.0, 0.0], np.cross(along, [0.0, 1.0, 0.0])]).ravel())
+            m.geom_quat[g] = quat
+        size = m.geom_size[g]
+        m.geom_rbound[g] = np.linalg.norm(size)
+        m.geom_aabb[g] = [0, 0, 0, *size]
+        m.geom_rgba[g, 3] = float(on)

@@ -29,6 +29,14 @@ PAD_HALF = (0.004, 0.011, 0.02)  # thickness (x), width (y), length (z)
 PAD_CENTER_Z = -0.03  # pad centre below the palm face: also the end-effector point
 LINK_HALF = (0.006, 0.011, 0.015)
 WRIST_INSIDE = (0.005, 0.005)  # radius, half length of a wrist not drawn: inside the palm, it touches nothing
+# An inner link behind each pad (the 2F-85's spring links): a plate whose underside starts
+# INNER_LINK_OUT outside the pad's face and rises inward at INNER_LINK_SLOPE_DEG from the
+# closing axis; sized and placed by the embodiment draw, hidden in the palm until then.
+INNER_LINK_OUT = 0.004
+INNER_LINK_SLOPE_DEG = 30.0
+INNER_LINK_HALF_THICKNESS = 0.002
+INNER_LINK_HALF_WIDTH = 0.017  # across the closing axis: the 2F-85's spring link is 34 mm wide
+INNER_LINK_HIDDEN = 0.002  # half size of a link not drawn
 
 
 @dataclass(frozen=True)
@@ -38,6 +46,7 @@ class GripperNames:
     base: str = "gripper_base"
     palm: str = "palm"
     wrist: str = "wrist"
+    inner_links: tuple[str, str] = ("left_inner_link", "right_inner_link")
     target: str = "gripper_target"
     weld: str = "gripper_weld"
     left_pad: str = "left_pad"
@@ -59,10 +68,12 @@ def add_floating_gripper(
     finger_timeconst: float = 0.33,
     weld_solref: tuple[float, float] = (0.02, 1.0),
     wrist: bool = False,
+    inner_links: bool = False,
 ) -> None:
     """Add the gripper, its mocap target and its actuator to ``spec``'s world body.
     ``wrist``: also a wrist behind the palm, a cylinder about the approach axis, inside the
-    palm until the embodiment draw sizes it (``vdemo/envs/embodiment.py``)."""
+    palm until the embodiment draw sizes it (``vdemo/envs/embodiment.py``); ``inner_links``:
+    likewise a plate behind each pad that reaches in over the object (``INNER_LINK_*``)."""
     world = spec.worldbody
     target = world.add_body(name=NAMES.target, mocap=True, pos=[0, 0, 0.3])
     target.add_site(name="target_site", size=[0.004] * 3, rgba=[0, 1, 0, 0.4], group=2)
@@ -95,6 +106,9 @@ def add_floating_gripper(
             pos=[sign * PAD_HALF[0], 0, PAD_CENTER_Z], mass=0.02,
             friction=[pad_friction, 0.02, 0.001], condim=4, rgba=[0.1, 0.1, 0.1, 1],
         )
+        if inner_links:
+            finger.add_geom(name=f"{side}_inner_link", type=mujoco.mjtGeom.mjGEOM_BOX, size=[INNER_LINK_HIDDEN] * 3,
+                            pos=[-sign * 0.02, 0, PALM_HALF[2]], mass=1e-4, rgba=[0.2, 0.2, 0.2, 0])
 
     spec.add_exclude(bodyname1="left_finger_body", bodyname2="right_finger_body")
     # weld: body1 = mocap target, body2 = base; relpose places the base above the EE point
