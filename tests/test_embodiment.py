@@ -134,7 +134,8 @@ def test_a_drawn_hand_collides_where_it_is_drawn(make_cfg):
 @pytest.mark.parametrize("key, value", [("pad_half_width", "[0.02,0.01]"), ("finger_force", "[0,10]"),
                                         ("point_pad_fraction", "1.5"),
                                         ("training_fraction", "-0.1"), ("wrist_radius", "[0.04,0.03]"),
-                                        ("wrist_radius", "[0.005,0.05]"), ("wrist_length", "[0.05,0.1]")])
+                                        ("wrist_radius", "[0.005,0.05]"), ("wrist_length", "[0.05,0.1]"),
+                                        ("link_inset", "[0.0,0.04]"), ("link_gap", "[0.02,0.01]")])
 def test_a_bad_range_names_its_key(make_cfg, key, value):
     with pytest.raises(ConfigError, match=f"env.embodiment.{key}"):
         make_cfg("task=grasp", f"env.embodiment.{key}={value}")
@@ -154,6 +155,47 @@ def test_a_drawn_wrist_stays_in_its_range_and_leaves_the_other_draws_alone(make_
         assert before["wrist_radius"] == 0.0
     own = make_cfg("task=grasp", "env=embodiment", *WRIST, "env.embodiment.training_fraction=1.0")
     assert _body(_reset(own, 0).physics)["wrist_radius"] == 0.0  # the training gripper has none
+
+
+LINKS = ("env.embodiment.link_inset=[0.0,0.02]", "env.embodiment.link_gap=[0.005,0.02]")
+
+
+def test_drawn_inner_links_stay_in_their_ranges_and_leave_the_other_draws_alone(make_cfg):
+    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(6)]
+    cfg = make_cfg("task=grasp", "env=embodiment", *LINKS)
+    bodies = [_body(_reset(cfg, seed).physics) for seed in range(6)]
+    for body, before in zip(bodies, plain):
+        assert 0.0 <= body["link_inset"] <= 0.02 + 1e-9 and 0.005 - 1e-9 <= body["link_gap"] <= 0.02 + 1e-9
+        assert {k: v for k, v in body.items() if not k.startswith("link")} == pytest.approx(
+            {k: v for k, v in before.items() if not k.startswith("link")})  # drawn after the others
+        assert before["link_inset"] == 0.0
+    assert len({round(float(b["link_inset"]), 6) for b in bodies}) == len(bodies)
+    assert _body(_reset(cfg, 4).physics) == pytest.approx(bodies[4])  # seeded
+    own = make_cfg("task=grasp", "env=embodiment", *LINKS, "env.embodiment.training_fraction=1.0")
+    assert _body(_reset(own, 0).physics)["link_inset"] == 0.0  # the training gripper has none
+
+
+def test_inner_links_stop_a_rim_that_passes_between_the_pads(make_cfg):
+    """A 64 mm cylinder fits between the open 2F-85-wide pads; with its top 25 mm above the
+    pads' top it is in the links (which at its radius are 20 mm above the pads' top) and short
+    of the palm (30 mm)."""
+    def top_contact(links: tuple) -> tuple[bool, bool]:
+        cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.finger_travel=[0.0425,0.0425]",
+                       "env.embodiment.depth_margin=[0.03,0.03]", *links)
+        env = _reset(cfg, 0)
+        p = env.physics
+        p.set_object(0.032, 0.1, 0.3)
+        p.set_object_pose([0.0, 0.0, 0.05], [1, 0, 0, 0])
+        half_length = p.model.ptr.geom_size[p._ids()["left_pad"], 2]
+        p.set_gripper_pose([0.0, 0.0, 0.1 - 0.025 - half_length], [1, 0, 0, 0], p.finger_travel())
+        mujoco.mj_forward(p.model.ptr, p.data.ptr)
+        ids, d = p._ids(), p.data.ptr
+        pairs = {(c.geom1, c.geom2) for c in d.contact[: d.ncon]}
+        touches = lambda geoms: any(g in pair and ids["obj_geom"] in pair for pair in pairs for g in geoms if g >= 0)
+        return touches(ids["inner_links"]), touches((ids["palm"], ids["left_pad"], ids["right_pad"]))
+
+    assert top_contact(("env.embodiment.link_inset=[0.016,0.016]", "env.embodiment.link_gap=[0.012,0.012]")) == (True, False)
+    assert top_contact(()) == (False, False)
 
 
 def test_a_level_hand_low_over_the_table_touches_it_with_its_wrist_only_when_it_has_one(make_cfg):
