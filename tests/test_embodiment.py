@@ -26,7 +26,8 @@ def _body(physics):
             "pad_friction": m.geom_friction[pad, 0], "finger_force": m.actuator_forcerange[act, 1],
             "hand_mass": m.body_mass[ids["base"]], "weld_timeconst": m.eq_solref[ids["weld"], 0],
             "point": m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID, **_wrist(m, ids["wrist"]),
-            "finger_travel": _travel(m, ids), **_links(physics)}
+            "finger_travel": _travel(m, ids), **_links(physics),
+            "coupled": bool(ids["coupling"] >= 0 and physics.data.ptr.eq_active[ids["coupling"]])}
 
 
 def _corners(physics, g):
@@ -72,7 +73,7 @@ def test_draws_stay_in_their_ranges_and_follow_the_seed(make_cfg, task):
     bodies = [_body(_reset(cfg, seed).physics) for seed in range(12)]
     for body in bodies:
         for key, value in body.items():
-            if key != "point" and not (key == "link_gap" and body["link_inset"] == 0):  # no links: no gap
+            if key not in ("point", "coupled") and not (key == "link_gap" and body["link_inset"] == 0):  # no links: no gap
                 lo, hi = ranges[key]
                 assert lo - 1e-9 <= value <= hi + 1e-9, key
     assert len({round(float(b["palm_half_x"]), 6) for b in bodies}) == len(bodies)  # every episode a new hand
@@ -198,6 +199,31 @@ def test_inner_links_stop_a_rim_that_passes_between_the_pads(make_cfg):
     assert top_contact(()) == (False, False)
 
 
+def test_coupled_fingers_are_drawn_last_in_their_share_and_hold_one_opening(make_cfg):
+    """``env.embodiment.coupled_fraction``: the arms' hands drive both fingers to one opening;
+    a finger held open holds the other, where the training gripper's close on their own."""
+    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(8)]
+    cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.coupled_fraction=0.5")
+    bodies = [_body(_reset(cfg, seed).physics) for seed in range(8)]
+    assert {b["coupled"] for b in bodies} == {True, False} and not any(b["coupled"] for b in plain)
+    for body, before in zip(bodies, plain):
+        assert {k: v for k, v in body.items() if k != "coupled"} == pytest.approx(
+            {k: v for k, v in before.items() if k != "coupled"})  # drawn after the others
+    assert [_body(_reset(cfg, seed).physics)["coupled"] for seed in range(8)] == [b["coupled"] for b in bodies]
+
+    def openings(coupled: bool):
+        p = _reset(make_cfg("task=grasp", "env=embodiment", f"env.embodiment.coupled_fraction={float(coupled)}"), 0).physics
+        m, d, ids = p.model.ptr, p.data.ptr, p._ids()
+        d.ctrl[ids["actuators"][0]], d.ctrl[ids["actuators"][1]] = 0.0, p.finger_travel()  # one closes, one opens
+        mujoco.mj_step(m, d, 300)
+        return [d.qpos[q] for q in ids["fingers_qpos"]]
+
+    left, right = openings(True)
+    assert abs(left - right) < 0.002 and 0.005 < left < 0.02  # held together, midway
+    left, right = openings(False)
+    assert left < 0.001 and right > 0.024
+
+
 def test_a_level_hand_low_over_the_table_touches_it_with_its_wrist_only_when_it_has_one(make_cfg):
     from vdemo import geometry as geo
 
@@ -261,7 +287,8 @@ def test_a_hand_body_file_fixes_every_episode_to_that_body(make_cfg, hand):
     body = load_hand_body(hand)
     cfg = make_cfg("task=grasp")
     fix_embodiment(cfg, body)
-    want = {("point" if k == "point_pads" else k): v for k, v in asdict(body).items()}
+    names = {"point_pads": "point", "coupled_fingers": "coupled"}
+    want = {names.get(k, k): v for k, v in asdict(body).items()}
     for seed in (0, 5):
         assert _body(_reset(cfg, seed).physics) == pytest.approx(want)
 
@@ -276,6 +303,12 @@ def test_a_bad_hand_body_file_fails_naming_the_key(tmp_path):
     (tmp_path / "neg.yaml").write_text(good.replace("finger_force: 70.0", "finger_force: -1"))
     with pytest.raises(ConfigError, match="finger_force=-1 must be a number > 0"):
         load_hand_body(str(tmp_path / "neg.yaml"))
+    (tmp_path / "flag.yaml").write_text(good.replace("coupled_fingers: true", "coupled_fingers: 1"))
+    with pytest.raises(ConfigError, match="coupled_fingers=1 must be true or false"):
+        load_hand_body(str(tmp_path / "flag.yaml"))
+    (tmp_path / "links.yaml").write_text(good.replace("link_inset: 0.0", "link_inset: -0.01"))
+    with pytest.raises(ConfigError, match=r"link_inset=-0.01 must be a number > 0 \(or 0\)"):
+        load_hand_body(str(tmp_path / "links.yaml"))
     with pytest.raises(ConfigError, match="hand=nosuch: no file conf/hand_body/nosuch.yaml"):
         load_hand_body("nosuch")
 

@@ -154,6 +154,10 @@ class EmbodimentConfig:
     link_inset: list[float] = field(default_factory=lambda: [0.0, 0.0])  # m inward of the pad's face
     link_gap: list[float] = field(default_factory=lambda: [0.012, 0.012])  # m above the pad's top
     point_pad_fraction: float = 0.3  # share of episodes whose pads are ellipsoids (point contact)
+    # share of drawn bodies whose fingers are held at one opening, as the Panda's and the 2F-85's
+    # are (one drive); the training gripper's two servos each close until they touch, which
+    # centres an off-centre object the arms' hands push instead (docs/results.md)
+    coupled_fraction: float = 0.0
     # share of episodes with the training gripper's own body, not drawn: a fine-tune that
     # saw only drawn bodies lost success on the training gripper (docs/results.md)
     training_fraction: float = 0.0
@@ -572,6 +576,7 @@ def _embodiment(cfg: DictConfig) -> None:
     if 0 < e.wrist_radius[0] < 0.01:
         raise ConfigError(f"{key}.wrist_radius={list(e.wrist_radius)}: a wrist is at least 0.01 m in radius (0: none)")
     _range(cfg, f"{key}.point_pad_fraction", 0.0, 1.0)
+    _range(cfg, f"{key}.coupled_fraction", 0.0, 1.0)
     _range(cfg, f"{key}.training_fraction", 0.0, 1.0)
 
 

@@ -25,3 +25,5 @@ finger_travel: 0.04
 # no inner links: the Panda's fingers are straight plates behind their pads
 link_inset: 0.0
 link_gap: 0.0
+# one drive: Menagerie holds finger_joint2 to finger_joint1
+coupled_fingers: true

@@ -25,3 +25,5 @@ finger_travel: 0.0425
 # 16 at 25; the plate from 12 mm, rising inward at 30 deg, to 16 mm inside the faces
 link_inset: 0.016
 link_gap: 0.012
+# one drive: Menagerie holds the left driver to the right one
+coupled_fingers: true

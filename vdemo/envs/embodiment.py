@@ -5,7 +5,8 @@ lowered the hand while still turning it and landed on the object, with its 17 mm
 closed off centre, and without the servo feed-forward the arms trailed their targets 2-4x
 further than the training gripper; with it they are stiffer than its soft weld, which stops
 on an object's top where an arm does not (docs/results.md). Drawing pad size and contact
-model, the palm behind the fingers and links reaching in over the object, friction, grip force, hand mass, the fingers' opening and
+model, the palm behind the fingers and links reaching in over the object, fingers that close
+independently or at one opening, friction, grip force, hand mass, the fingers' opening and
 the weld's time constant from ranges that cover the deployed hands makes the skill carry the transfer
 instead of runtime rules.
 
@@ -32,6 +33,7 @@ from vdemo.robots.floating_gripper import (
 
 WRIST = ("wrist_radius", "wrist_length")
 LINKS = ("link_inset", "link_gap")
+FLAGS = ("point_pads", "coupled_fingers")  # true or false; every other field is a number
 _SLOPE = np.deg2rad(INNER_LINK_SLOPE_DEG)
 
 
@@ -54,6 +56,7 @@ class Embodiment:
     # how far above the pad's top its underside starts
     link_inset: float = 0.0
     link_gap: float = 0.0
+    coupled_fingers: bool = False  # both fingers at one opening (not observed)
 
     @property
     def usable_depth(self) -> float:
@@ -81,10 +84,10 @@ def hand_statistics(cfg, own: Embodiment, n: int = 4096) -> tuple[np.ndarray, np
 
 def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     """One draw from ``env.embodiment``'s ranges (uniform, in field order; the contact model
-    by its share). Every field but ``point_pads`` has a [low, high] range of its name."""
+    by its share). Every field but the FLAGS has a [low, high] range of its name."""
     e = cfg.env.embodiment
     drawn = {f.name: float(random.uniform(*getattr(e, f.name))) for f in fields(Embodiment)
-             if f.name not in ("point_pads", *WRIST, "finger_travel", *LINKS)}
+             if f.name not in (*FLAGS, *WRIST, "finger_travel", *LINKS)}
     point = bool(random.uniform() < e.point_pad_fraction)
     if e.wrist_radius[1] > 0:  # drawn last and only when asked: the other draws keep their seeds
         drawn.update({f: float(random.uniform(*getattr(e, f))) for f in WRIST})
@@ -92,7 +95,8 @@ def sample_embodiment(random: np.random.RandomState, cfg) -> Embodiment:
     drawn["finger_travel"] = float(low if low == high else random.uniform(low, high))
     if e.link_inset[1] > 0:  # last, and only when asked, as the wrist
         drawn.update({f: float(random.uniform(*getattr(e, f))) for f in LINKS})
-    return Embodiment(**drawn, point_pads=point)
+    coupled = bool(e.coupled_fraction > 0 and random.uniform() < e.coupled_fraction)  # likewise
+    return Embodiment(**drawn, point_pads=point, coupled_fingers=coupled)
 
 
 def load_hand_body(name: str, option: str = "hand") -> Embodiment:
@@ -112,14 +116,14 @@ def load_hand_body(name: str, option: str = "hand") -> Embodiment:
         given = set(values) if isinstance(values, dict) else set()
         raise ConfigError(f"{path}: unknown keys {sorted(given - set(names))}, missing {sorted(set(names) - given)}")
     for key, value in values.items():
-        if key == "point_pads":
+        if key in FLAGS:
             if not isinstance(value, bool):
-                raise ConfigError(f"{path}: point_pads={value!r} must be true or false")
+                raise ConfigError(f"{path}: {key}={value!r} must be true or false")
         elif (isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0
               or (value == 0 and key not in (*WRIST, *LINKS))):  # a wrist or links may be 0: none
             raise ConfigError(f"{path}: {key}={value!r} must be a number > 0"
                               + (" (or 0)" if key in (*WRIST, *LINKS) else ""))
-    return Embodiment(**{k: v if k == "point_pads" else float(v) for k, v in values.items()})
+    return Embodiment(**{k: v if k in FLAGS else float(v) for k, v in values.items()})
 
 
 def fix_embodiment(cfg, body: Embodiment) -> None:
@@ -129,10 +133,11 @@ def fix_embodiment(cfg, body: Embodiment) -> None:
     e.enabled, e.training_fraction = True, 0.0
     cfg.env.world.own_body_papers_world = False  # no episode has the own body: the probe's options set the world
     for f in fields(Embodiment):
-        if f.name != "point_pads":
+        if f.name not in FLAGS:
             value = getattr(body, f.name)
             setattr(e, f.name, [value, value])
     e.point_pad_fraction = 1.0 if body.point_pads else 0.0
+    e.coupled_fraction = 1.0 if body.coupled_fingers else 0.0
 
 
 def read_embodiment(physics) -> Embodiment:
@@ -148,7 +153,8 @@ def read_embodiment(physics) -> Embodiment:
         hand_mass=float(m.body_mass[ids["base"]]), weld_timeconst=float(m.eq_solref[ids["weld"], 0]),
         point_pads=bool(m.geom_type[pad] == mujoco.mjtGeom.mjGEOM_ELLIPSOID), **_wrist_of(m, ids["wrist"]),
         finger_travel=physics.finger_travel(),
-        **_links_of(m, ids["inner_links"][1], pad_top=PAD_CENTER_Z + float(m.geom_size[pad, 2])))
+        **_links_of(m, ids["inner_links"][1], pad_top=PAD_CENTER_Z + float(m.geom_size[pad, 2])),
+        coupled_fingers=bool(ids["coupling"] >= 0 and physics.data.ptr.eq_active[ids["coupling"]]))
 
 
 def _wrist_of(m, wrist: int) -> dict:
@@ -185,6 +191,7 @@ def apply_embodiment(physics, e: Embodiment) -> None:
     m.geom_aabb[palm] = [0, 0, 0, *palm_size]
     _apply_wrist(m, ids["wrist"], e, palm_top=m.geom_pos[palm, 2] + PALM_HALF[2])
     _apply_links(m, ids["inner_links"], e, palm_centre=m.geom_pos[palm, 2])
+    _apply_coupling(physics, ids["coupling"], e.coupled_fingers)
     for a in ids["actuators"]:
         m.actuator_forcerange[a] = [-e.finger_force, e.finger_force]
         m.actuator_ctrlrange[a] = [0.0, e.finger_travel]
@@ -244,3 +251,14 @@ def _apply_links(m, links: tuple[int, int], e: Embodiment, palm_centre: float) -
         m.geom_rbound[g] = np.linalg.norm(size)
         m.geom_aabb[g] = [0, 0, 0, *size]
         m.geom_rgba[g, 3] = float(on)
+
+
+def _apply_coupling(physics, coupling: int, on: bool) -> None:
+    """The fingers' coupling on or off, in the model (a reset's start) and the episode's data."""
+    if coupling < 0:
+        if on:
+            raise ConfigError("this body's fingers are coupled, and the world was built without the coupling "
+                              "(env.embodiment.coupled_fraction must be > 0 when it is built)")
+        return
+    physics.model.ptr.eq_active0[coupling] = on
+    physics.data.ptr.eq_active[coupling] = on

@@ -50,6 +50,7 @@ def build_physics(cfg) -> TrainingPhysics:
         finger_timeconst=p.finger_timeconst, impratio=p.impratio, rim=w.rim_fraction > 0,
         wrist=cfg.env.embodiment.enabled and cfg.env.embodiment.wrist_radius[1] > 0,
         inner_links=cfg.env.embodiment.enabled and cfg.env.embodiment.link_inset[1] > 0,
+        coupling=cfg.env.embodiment.enabled and cfg.env.embodiment.coupled_fraction > 0,
         pieces=object_pieces(w.tabletop_objects) if w.tabletop_fraction > 0 else 1,
     )
     return TrainingPhysics.from_model(wrapper.MjModel(spec.compile()))

@@ -48,6 +48,7 @@ class TrainingPhysics(Physics):
                 left_pad=geom(NAMES.left_pad), right_pad=geom(NAMES.right_pad), palm=geom(NAMES.palm),
                 wrist=geom(NAMES.wrist), rim=geom(RIM_GEOM),  # -1: this world has none
                 inner_links=tuple(geom(n) for n in NAMES.inner_links),  # (-1, -1): none
+                coupling=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, NAMES.coupling),
                 rim_mocap=m.body_mocapid[body(RIM)] if body(RIM) >= 0 else -1,
                 gripper_geom_set=frozenset(gripper_geoms),
                 base_qpos=jnt("gripper_free"), obj_qpos=jnt("object_free"),

@@ -39,10 +39,12 @@ def build_training_scene(
     rim: bool = False,
     wrist: bool = False,
     inner_links: bool = False,
+    coupling: bool = False,
     pieces: int = 1,
 ) -> mujoco.MjSpec:
     """``rim``: a low wall (a mocap body) that an episode places beside the object or parks
-    under the table; ``wrist``, ``inner_links``: the gripper's wrist and inner-link geoms (``add_floating_gripper``);
+    under the table; ``wrist``, ``inner_links``, ``coupling``: the gripper's wrist and inner-link geoms and its
+    fingers' coupling (``add_floating_gripper``);
     ``pieces``: the object's geoms, the first the cylinder (or box), the others stacked
     cylinders that a solid of revolution uses (``TrainingPhysics.set_revolution``), built
     without mass, and without contacts until an episode draws one."""
@@ -92,6 +94,6 @@ def build_training_scene(
     add_floating_gripper(
         spec, pad_friction=pad_friction, finger_kp=finger_kp,
         finger_force=finger_force, finger_timeconst=finger_timeconst, wrist=wrist,
-        inner_links=inner_links,
+        inner_links=inner_links, coupling=coupling,
     )
     return spec

@@ -47,6 +47,7 @@ class GripperNames:
     palm: str = "palm"
     wrist: str = "wrist"
     inner_links: tuple[str, str] = ("left_inner_link", "right_inner_link")
+    coupling: str = "finger_coupling"
     target: str = "gripper_target"
     weld: str = "gripper_weld"
     left_pad: str = "left_pad"
@@ -69,11 +70,14 @@ def add_floating_gripper(
     weld_solref: tuple[float, float] = (0.02, 1.0),
     wrist: bool = False,
     inner_links: bool = False,
+    coupling: bool = False,
 ) -> None:
     """Add the gripper, its mocap target and its actuator to ``spec``'s world body.
     ``wrist``: also a wrist behind the palm, a cylinder about the approach axis, inside the
     palm until the embodiment draw sizes it (``vdemo/envs/embodiment.py``); ``inner_links``:
-    likewise a plate behind each pad that reaches in over the object (``INNER_LINK_*``)."""
+    likewise a plate behind each pad that reaches in over the object (``INNER_LINK_*``);
+    ``coupling``: a joint equality that holds both fingers at one opening, as the arms' hands'
+    single drive and linkage do, off until the draw turns it on."""
     world = spec.worldbody
     target = world.add_body(name=NAMES.target, mocap=True, pos=[0, 0, 0.3])
     target.add_site(name="target_site", size=[0.004] * 3, rgba=[0, 1, 0, 0.4], group=2)
@@ -111,6 +115,10 @@ def add_floating_gripper(
                             pos=[-sign * 0.02, 0, PALM_HALF[2]], mass=1e-4, rgba=[0.2, 0.2, 0.2, 0])
 
     spec.add_exclude(bodyname1="left_finger_body", bodyname2="right_finger_body")
+    if coupling:  # as Menagerie couples the Panda's fingers and the 2F-85's drivers
+        spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name=NAMES.coupling, name1=NAMES.left_joint,
+                          name2=NAMES.right_joint, data=[0, 1, 0, 0, 0] + [0] * (mujoco.mjNEQDATA - 5),
+                          solref=[0.005, 1.0], solimp=[0.95, 0.99, 0.001, 0.5, 2.0], active=False)
     # weld: body1 = mocap target, body2 = base; relpose places the base above the EE point
     weld_data = np.zeros(mujoco.mjNEQDATA)
     weld_data[3:6] = [0, 0, -PAD_CENTER_Z]
