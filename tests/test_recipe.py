@@ -166,10 +166,12 @@ def test_the_tiny_transfer_chain_ranks_side_snapshots_on_the_probe_and_packages_
     assert side["env"]["world"]["rim_fraction"] == 1.0 and side["env"]["embodiment"]["wrist_radius"] == [0.03, 0.07]
     assert list(pd.read_csv(tmp_path / "side_upright_probe" / "selection.csv").columns) == ["checkpoint", "side", "mean"]
     assert side["task"]["grasp_types"] == ["side"] and top["task"]["grasp_types"] == ["top"]
-    for world in (side["env"]["world"], top["env"]["world"]):  # the last steps: side_glass, top_world
+    for world in (side["env"]["world"], top["env"]["world"]):  # the last steps: side_glass, top_links
         assert world["own_body_papers_world"] and world["tabletop_objects"] == ["wine_glass", "water_bottle"]
     assert top["env"]["embodiment"]["finger_travel"] == [0.025, 0.045]
-    assert list(pd.read_csv(tmp_path / "top_weights" / "selection.csv").columns) == ["checkpoint", "top", "mean"]
+    assert top["env"]["embodiment"]["link_inset"] == [0.0, 0.02] and top["env"]["embodiment"]["coupled_fraction"] == 0.75
+    for select in ("top_weights", "top_links_probe"):
+        assert list(pd.read_csv(tmp_path / select / "selection.csv").columns) == ["checkpoint", "top", "mean"]
     steps = {s.name: s for s in plan(load_config(line), line, tmp_path)}
     how = steps["evaluate"].spec.evaluate  # the report is the paper's world, not the randomised one trained in
     assert (how.start, how.grasp_task, how.embodiment) == ("spawn", "paper", "fixed")

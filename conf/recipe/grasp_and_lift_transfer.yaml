@@ -26,7 +26,11 @@
 # which side_weights chose), then written here; side_glass_probe chose snapshot 32 and
 # top_weights snapshot 32 (100 % on seeds 100-101, tied with 48). Those weights: paper's world
 # top 99.9 % +- 0.3, side 99.5 % +- 0.8 (seeds 0-4 x 200; docs/results.md, "... the hand-observing
-# skill at real hand speed"). Not yet run as one chain.
+# skill at real hand speed"). top_links was run by hand at 19572e0 from those top weights
+# (seed 16, the demos of demos_dm) and top_links_probe's choice made by hand: snapshot 64 (99 %
+# on the probe, tied with the final weights, which the paper's world on seeds 100-101 put at 96.8
+# against 99.2 %): the packaged top weights since (docs/results.md, "Inner links, coupled fingers
+# and the target's floor"). Not yet run as one chain.
 # Every side step trains in the randomised-embodiment world with half the episodes on the
 # training gripper's body, half starting over the object, a weld as stiff as the arms', and
 # each decision's mean velocity observed (env.velocity=decision_mean, the demos recorded so
@@ -159,10 +163,25 @@ chain:
   - name: top_weights  # in the paper's world on seeds 100-101; ties go to the earlier snapshot
     select: top_world
     probe: {start: spawn, grasp_task: paper, embodiment: fixed, grasp_types: [top], episodes: 200, seeds: 2, first_seed: 100}
+  - name: top_links  # and drawn bodies with inner links, fingers at one opening, welds as stiff as 0.005 s
+    init_from: top_weights
+    seed_offset: 16
+    train: [task=grasp, stage=embodiment, env=embodiment, preset.phase_frames=null, "task.grasp_types=[top]",
+            env.velocity=decision_mean, "algo.demos={out}/demos_dm", env.embodiment.training_fraction=0.5,
+            "env.embodiment.weld_timeconst=[0.005,0.03]", env.world.overhead_fraction=0.5,
+            env.world.own_body_papers_world=true, "env.world.tabletop_objects=[wine_glass,water_bottle]",
+            env.world.tabletop_fraction=0.5, "env.embodiment.finger_travel=[0.025,0.045]",
+            "env.embodiment.wrist_radius=[0.03,0.07]", "env.embodiment.wrist_length=[0.04,0.1]",
+            "env.embodiment.link_inset=[0.0,0.02]", "env.embodiment.link_gap=[0.005,0.02]",
+            env.embodiment.coupled_fraction=0.75, logger.snapshot_every=16,
+            "stage.phases=[{name:critic_warmup,frames:192000,lr:1.0e-4,gail:false,bc:false,actor:false},{name:ppo_bc_top_links,frames:1200000,lr:3.0e-5,gail:false,bc:true}]"]
+  - name: top_links_probe  # the 2F-85's body (links, coupled fingers) over a glass, on seed 7
+    select: top_links
+    probe: {hand: robotiq_2f85, start: overhead, objects: [wine_glass], grasp_types: [top], episodes: 100, seeds: 1, first_seed: 7}
   - name: package
     package:
       runs: [side_dm, side_closing, side_closing_2, side_upright, side_rim, side_lift, side_lift_rim, side_world, side_glass]
       weights: side_glass_probe
-      by_grasp_type: {top: top_weights}
+      by_grasp_type: {top: top_links_probe}
   - name: evaluate  # the paper's world: its task and cylinders, spawn starts, the training gripper's body
     evaluate: {start: spawn, grasp_task: paper, embodiment: fixed}

@@ -44,7 +44,13 @@ stage:
   - 0.03
   - 0.14
   phases:
-  - name: ppo_bc_top_world
+  - name: critic_warmup
+    frames: 192000
+    lr: 0.0001
+    gail: false
+    bc: false
+    actor: false
+  - name: ppo_bc_top_links
     frames: 1200000
     lr: 3.0e-05
     gail: false
@@ -58,7 +64,7 @@ stage:
     fraction: 0.5
     grasp_types:
     - top
-  init_from: skills/grasp_and_lift
+  init_from: skills/starts/grasp_and_lift_floating
 env:
   physics:
     timestep: 0.005
@@ -120,7 +126,7 @@ env:
     tabletop_objects:
     - wine_glass
     - water_bottle
-    tabletop_fraction: 0.4
+    tabletop_fraction: 0.5
   grasp_signal:
     force_threshold: 5.0
     release_patience: 3
@@ -151,7 +157,7 @@ env:
     - 0.6
     - 1.6
     weld_timeconst:
-    - 0.01
+    - 0.005
     - 0.03
     wrist_radius:
     - 0.03
@@ -162,7 +168,14 @@ env:
     finger_travel:
     - 0.025
     - 0.045
+    link_inset:
+    - 0.0
+    - 0.02
+    link_gap:
+    - 0.005
+    - 0.02
     point_pad_fraction: 0.3
+    coupled_fraction: 0.75
     training_fraction: 0.5
   velocity: decision_mean
   observe_hand: true
@@ -223,7 +236,7 @@ algo:
     minibatch: 512
     epochs: 3
     batches_per_update: 0
-  demos: /work/runs/transfer_hand/demos_dm
+  demos: /work/runs/demos_dm
   update_dtype: auto
 collector:
   backend: local
@@ -246,8 +259,8 @@ preset:
   max_phase_frames: null
 resume: false
 overwrite: false
-init_from: /work/runs/transfer_hand/top_dm/final.pt
-seed: 15
+init_from: skills/grasp_and_lift/top
+seed: 16
 num_envs: 1
 recipe:
   name: null
