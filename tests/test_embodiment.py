@@ -145,15 +145,21 @@ def test_a_bad_range_names_its_key(make_cfg, key, value):
 WRIST = ("env.embodiment.wrist_radius=[0.03,0.06]", "env.embodiment.wrist_length=[0.05,0.12]")
 
 
-def test_a_drawn_wrist_stays_in_its_range_and_leaves_the_other_draws_alone(make_cfg):
-    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(6)]
-    cfg = make_cfg("task=grasp", "env=embodiment", *WRIST)
-    bodies = [_body(_reset(cfg, seed).physics) for seed in range(6)]
+def _drawn_last(make_cfg, overrides, prefix: str, seeds: int = 6):
+    """Bodies of ``seeds`` episodes with ``overrides``: every field not named ``prefix*`` as
+    without them (drawn after the others), and those fields absent (0) without them."""
+    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(seeds)]
+    bodies = [_body(_reset(make_cfg("task=grasp", "env=embodiment", *overrides), seed).physics) for seed in range(seeds)]
     for body, before in zip(bodies, plain):
+        assert {k: v for k, v in body.items() if not k.startswith(prefix)} == pytest.approx(
+            {k: v for k, v in before.items() if not k.startswith(prefix)})
+        assert all(v == 0.0 for k, v in before.items() if k.startswith(prefix))
+    return bodies
+
+
+def test_a_drawn_wrist_stays_in_its_range_and_leaves_the_other_draws_alone(make_cfg):
+    for body in _drawn_last(make_cfg, WRIST, "wrist"):
         assert 0.03 <= body["wrist_radius"] <= 0.06 and 0.05 <= body["wrist_length"] <= 0.12
-        assert {k: v for k, v in body.items() if not k.startswith("wrist")} == pytest.approx(
-            {k: v for k, v in before.items() if not k.startswith("wrist")})  # drawn after the others
-        assert before["wrist_radius"] == 0.0
     own = make_cfg("task=grasp", "env=embodiment", *WRIST, "env.embodiment.training_fraction=1.0")
     assert _body(_reset(own, 0).physics)["wrist_radius"] == 0.0  # the training gripper has none
 
@@ -162,14 +168,10 @@ LINKS = ("env.embodiment.link_inset=[0.0,0.02]", "env.embodiment.link_gap=[0.005
 
 
 def test_drawn_inner_links_stay_in_their_ranges_and_leave_the_other_draws_alone(make_cfg):
-    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(6)]
+    bodies = _drawn_last(make_cfg, LINKS, "link")
     cfg = make_cfg("task=grasp", "env=embodiment", *LINKS)
-    bodies = [_body(_reset(cfg, seed).physics) for seed in range(6)]
-    for body, before in zip(bodies, plain):
+    for body in bodies:
         assert 0.0 <= body["link_inset"] <= 0.02 + 1e-9 and 0.005 - 1e-9 <= body["link_gap"] <= 0.02 + 1e-9
-        assert {k: v for k, v in body.items() if not k.startswith("link")} == pytest.approx(
-            {k: v for k, v in before.items() if not k.startswith("link")})  # drawn after the others
-        assert before["link_inset"] == 0.0
     assert len({round(float(b["link_inset"]), 6) for b in bodies}) == len(bodies)
     assert _body(_reset(cfg, 4).physics) == pytest.approx(bodies[4])  # seeded
     own = make_cfg("task=grasp", "env=embodiment", *LINKS, "env.embodiment.training_fraction=1.0")
@@ -202,13 +204,9 @@ def test_inner_links_stop_a_rim_that_passes_between_the_pads(make_cfg):
 def test_coupled_fingers_are_drawn_last_in_their_share_and_hold_one_opening(make_cfg):
     """``env.embodiment.coupled_fraction``: the arms' hands drive both fingers to one opening;
     a finger held open holds the other, where the training gripper's close on their own."""
-    plain = [_body(_reset(make_cfg("task=grasp", "env=embodiment"), seed).physics) for seed in range(8)]
+    bodies = _drawn_last(make_cfg, ["env.embodiment.coupled_fraction=0.5"], "coupled", seeds=8)
     cfg = make_cfg("task=grasp", "env=embodiment", "env.embodiment.coupled_fraction=0.5")
-    bodies = [_body(_reset(cfg, seed).physics) for seed in range(8)]
-    assert {b["coupled"] for b in bodies} == {True, False} and not any(b["coupled"] for b in plain)
-    for body, before in zip(bodies, plain):
-        assert {k: v for k, v in body.items() if k != "coupled"} == pytest.approx(
-            {k: v for k, v in before.items() if k != "coupled"})  # drawn after the others
+    assert {b["coupled"] for b in bodies} == {True, False}
     assert [_body(_reset(cfg, seed).physics)["coupled"] for seed in range(8)] == [b["coupled"] for b in bodies]
 
     def openings(coupled: bool):
