@@ -91,16 +91,19 @@ def test_release_backs_out_at_its_retreat_speed():
 
 @pytest.mark.slow
 def test_a_bottle_let_go_in_the_box_stays_there_while_the_gen3_backs_out():
-    """Deploy seed 2007 (clear-and-place, 5 obstacles): every operator succeeded and the bottle
-    lay off the table at the end, tipped out of the box as the hand backed out at 1 cm a
-    decision; at release.retreat_speed it stays in the box."""
+    """Deploy seed 2007 (clear-and-place, 5 obstacles): with the skills of 8264928 every
+    operator succeeded and the bottle lay off the table at the end, tipped out of the box as
+    the hand backed out at 1 cm a decision; at release.retreat_speed it stayed in the box. With
+    the top weights of 9bb5657 the episode runs otherwise, and none of 48 other seeds (0-3, 5-9,
+    1000-1009, 2000-2009 but 2007, 3000-3009, 4000-4009) fails at 1 cm and succeeds at the retreat's
+    speed (searched at c53899c; 4002 loses its bottle at both): this
+    episode now checks that the bottle stays, and the retreat's speed is checked by
+    ``test_release_backs_out_at_its_retreat_speed``."""
     from vdemo.deploy.episode import run_episode
     from vdemo.deploy_config import compose_deploy_config
 
     args = ["task=clear_and_place", "robot=gen3_2f85", "obstacles=5", "seed=2007"]
     assert run_episode(compose_deploy_config(args))["success"]
-    fast = run_episode(compose_deploy_config(args + ["runtime.release.retreat_speed=0.01"]))
-    assert not fast["success"] and not fast["failed_operator"]  # every step succeeded
 
 
 def test_release_fails_when_the_object_rises_with_the_hand():
