@@ -27,7 +27,7 @@ from omegaconf import OmegaConf
 from vdemo.config import HAND_BODIES, ConfigError, repo_path
 from vdemo.envs.observations import HAND_DESCRIPTOR
 from vdemo.robots.floating_gripper import (
-    FINGER_TRAVEL, INNER_LINK_HALF_THICKNESS, INNER_LINK_HALF_WIDTH, INNER_LINK_HIDDEN, INNER_LINK_OUT,
+    FINGER_TRAVEL, INNER_LINK_HALF_THICKNESS, INNER_LINK_HALF_WIDTH, INNER_LINK_HIDDEN, INNER_LINK_HIDDEN_X, INNER_LINK_OUT,
     INNER_LINK_SLOPE_DEG, PAD_CENTER_Z, PAD_HALF, PALM_HALF, WRIST_INSIDE,
 )
 
@@ -236,7 +236,7 @@ def _apply_links(m, links: tuple[int, int], e: Embodiment, palm_centre: float) -
     for g, sign in zip(links, (-1.0, 1.0)):  # left, right: the finger opens along sign * x
         if not on:
             m.geom_size[g] = [INNER_LINK_HIDDEN] * 3
-            m.geom_pos[g] = [-sign * 0.02, 0.0, palm_centre]
+            m.geom_pos[g] = [-sign * INNER_LINK_HIDDEN_X, 0.0, palm_centre]
             m.geom_quat[g] = [1.0, 0.0, 0.0, 0.0]
         else:
             along = np.array([-sign * np.cos(_SLOPE), 0.0, np.sin(_SLOPE)])  # inward and up

@@ -37,6 +37,7 @@ INNER_LINK_SLOPE_DEG = 30.0
 INNER_LINK_HALF_THICKNESS = 0.002
 INNER_LINK_HALF_WIDTH = 0.017  # across the closing axis: the 2F-85's spring link is 34 mm wide
 INNER_LINK_HIDDEN = 0.002  # half size of a link not drawn
+INNER_LINK_HIDDEN_X = 0.02  # inward of its finger, so that a link not drawn stays inside the palm
 
 
 @dataclass(frozen=True)
@@ -112,7 +113,7 @@ def add_floating_gripper(
         )
         if inner_links:
             finger.add_geom(name=f"{side}_inner_link", type=mujoco.mjtGeom.mjGEOM_BOX, size=[INNER_LINK_HIDDEN] * 3,
-                            pos=[-sign * 0.02, 0, PALM_HALF[2]], mass=1e-4, rgba=[0.2, 0.2, 0.2, 0])
+                            pos=[-sign * INNER_LINK_HIDDEN_X, 0, PALM_HALF[2]], mass=1e-4, rgba=[0.2, 0.2, 0.2, 0])
 
     spec.add_exclude(bodyname1="left_finger_body", bodyname2="right_finger_body")
     if coupling:  # as Menagerie couples the Panda's fingers and the 2F-85's drivers
