@@ -39,6 +39,7 @@ runtime:
     carry_lift: 0.2           # docs/paper.md: lift to 0.2 m before carrying
     guided_moves: true        # where the IK would stall on a move's straight line, its posture is led to the goal's joints
     arm_table_clearance: 0.02 # moves keep the arm's links (not the hand) this far above the table top (m; 0: off)
+    skill_table_clearance: 0.005  # ... and a learned skill's IK (m; 0: off): nearer, the side pickUps' last links come within 4 cm
   pick:                       # learned skills of the grasp layout (pickUp)
     steps: 400
     approach_clearance: 0.08  # pickUp starts at least this far above the object's top

@@ -1,4 +1,4 @@
-"""The runtime's moves keep the arm's links above the table (vdemo.deploy.table_clearance)."""
+"""The runtime's moves and a skill's IK keep the arm's links above the table (vdemo.deploy.table_clearance)."""
 
 import mujoco
 import numpy as np
@@ -16,35 +16,52 @@ CARRY_FROM, CARRY_TO = np.array([0.6545, -0.0362, 0.2160]), np.array([0.475, 0.3
 CARRY_QUAT = np.array([-0.5013, 0.4834, 0.4759, 0.5372])
 
 
-def carry(clearance: float) -> tuple[float, float]:
-    """(lowest distance of an arm link to the scene's table, final error) of the IK along the carry."""
-    rcfg = compose_robot_config("gen3_2f85")
+# pick-and-place on panda_2f85, side cube, deploy seed 4 (before the skill's limit): place took
+# the side-held cube down onto the table and the IK pressed link5 into the table top, 2 cm short
+PLACE_JOINTS = [-1.6655, -1.4723, 1.657, -2.4267, 0.318, 2.4994, 0.603]
+PLACE_FROM, PLACE_TO = np.array([0.4851, -0.1983, 0.2497]), np.array([0.4851, -0.1983, 0.03])
+PLACE_QUAT = np.array([0.4186, 0.5699, 0.5654, -0.4247])
+
+
+def follow(name: str, joints, start, goal, quat, n: int, limits: str, **clearances) -> tuple[float, float]:
+    """(lowest distance of an arm link to the scene's table, final error) of the IK along the
+    line from start to goal in n decisions, with the robot's ``limits`` (move_limits or skill_limits)."""
+    rcfg = compose_robot_config(name)
     spec = build_tabletop(rcfg, [], (0.5, -0.25))
     model = spec.compile()
     data = mujoco.MjData(model)
-    robot = Robot(rcfg, model, data, spec, table_clearance=clearance)
-    data.qpos[robot.ids.arm_qpos] = CARRY_JOINTS
+    robot = Robot(rcfg, model, data, spec, **clearances)
+    data.qpos[robot.ids.arm_qpos] = joints
     mujoco.mj_kinematics(model, data)
     table = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, TABLE)
     links = [g for g in range(model.ngeom) if model.body(int(model.geom_bodyid[g])).name.startswith("robot/")
              and not model.body(int(model.geom_bodyid[g])).name.startswith("robot/gripper/")
              and model.body_weldid[model.geom_bodyid[g]] != 0 and model.geom_contype[g] | model.geom_conaffinity[g]]
-    fromto, lowest, n = np.zeros(6), np.inf, 175  # 0.0025 m a decision, as a carry moves
+    fromto, lowest = np.zeros(6), np.inf
     for i in range(1, n + 1):
-        robot.solve_ik(CARRY_FROM + i / n * (CARRY_TO - CARRY_FROM), CARRY_QUAT, 0.05, extra_limits=robot.move_limits)
+        robot.solve_ik(start + i / n * (goal - start), quat, 0.05, extra_limits=getattr(robot, limits))
         data.qpos[robot.ids.arm_qpos] = robot.q_target
         mujoco.mj_kinematics(model, data)
         lowest = min(lowest, *(mujoco.mj_geomDistance(model, data, g, table, 1.0, fromto) for g in links))
     for _ in range(20):
-        err = robot.solve_ik(CARRY_TO, CARRY_QUAT, 0.05, extra_limits=robot.move_limits)
+        err = robot.solve_ik(goal, quat, 0.05, extra_limits=getattr(robot, limits))
     return lowest, err
 
 
 def test_the_ik_carries_the_gen3_elbow_above_the_table_where_it_went_through_it():
-    lowest_off, _ = carry(0.0)
-    lowest, err = carry(0.02)
+    carry = (CARRY_JOINTS, CARRY_FROM, CARRY_TO, CARRY_QUAT, 175)  # 0.0025 m a decision, as a carry moves
+    lowest_off, _ = follow("gen3_2f85", *carry, "move_limits")
+    lowest, err = follow("gen3_2f85", *carry, "move_limits", table_clearance=0.02)
     assert lowest_off < 0.0  # the IK alone takes a link into the table
     assert lowest > 0.015 and err < 0.005
+
+
+def test_a_skills_ik_sets_the_panda_2f85_side_held_cube_down_with_link5_above_the_table():
+    place = (PLACE_JOINTS, PLACE_FROM, PLACE_TO, PLACE_QUAT, 50)  # 4.4 mm a decision, as the skill came down
+    lowest_off, _ = follow("panda_2f85", *place, "skill_limits", table_clearance=0.02)
+    lowest, err = follow("panda_2f85", *place, "skill_limits", table_clearance=0.02, skill_table_clearance=0.005)
+    assert lowest_off < -0.005  # the moves' limit alone leaves the skill's IK free to take link5 into the table
+    assert lowest > 0.002 and err < 0.004  # link5 stays above it and the hand still comes down
 
 
 @pytest.mark.parametrize("name", ["panda", "gen3_2f85", "panda_2f85"])
@@ -62,5 +79,8 @@ def test_the_table_limit_keeps_the_arm_links_and_leaves_out_the_hand_and_base(na
     assert len(bodies) >= 5 and not bodies & hand and all(ik.body_weldid[b] != 0 for b in bodies)
     assert mujoco.mj_name2id(ik, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) >= 0
     off = Robot(rcfg, model, mujoco.MjData(model), spec)
-    assert mujoco.mj_name2id(off.ik_model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) < 0 and off.move_limits == ()
-    assert len(robot.move_limits) == 1 and len(robot.limits) == 2  # a skill's IK (solve_ik alone) ignores the table
+    assert mujoco.mj_name2id(off.ik_model, mujoco.mjtObj.mjOBJ_GEOM, IK_TABLE) < 0
+    assert off.move_limits == () and off.skill_limits == () and robot.skill_limits == ()
+    assert len(robot.move_limits) == 1 and len(robot.limits) == 2  # solve_ik alone ignores the table
+    both = Robot(rcfg, model, mujoco.MjData(model), spec, table_clearance=0.02, skill_table_clearance=0.005)
+    assert len(both.skill_limits) == 1 and both.skill_limits[0] is not both.move_limits[0]

@@ -44,6 +44,7 @@ class MotionConfig:
     carry_lift: float = MISSING
     guided_moves: bool = MISSING
     arm_table_clearance: float = MISSING  # m (vdemo.deploy.table_clearance); 0: moves ignore the table
+    skill_table_clearance: float = MISSING  # m: the same for a learned skill's IK; 0: it ignores the table
 
 
 @dataclass
@@ -202,7 +203,7 @@ def validate_runtime(cfg: DictConfig) -> None:
                                                  "reach_tolerance", "approach_height", "carry_height")))
     _positive(cfg, f"{r}.place.drop_distance", f"{r}.release.retreat_speed")
     _at_least(cfg, 0, f"{r}.plans.max_replans", f"{r}.motion.carry_noslip_iterations", f"{r}.motion.carry_lift",
-              f"{r}.motion.arm_table_clearance",
+              f"{r}.motion.arm_table_clearance", f"{r}.motion.skill_table_clearance",
               f"{r}.pick.approach_clearance", f"{r}.pick.side_from_front",
               f"{r}.pick.miss_patience", f"{r}.release.retreat_distance", f"{r}.release.rise_limit")
     _at_least(cfg, 1, f"{r}.pick.steps", f"{r}.place.steps", f"{r}.release.decisions")

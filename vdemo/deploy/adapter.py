@@ -115,6 +115,7 @@ class SkillAdapter:
         self.closing = close
         self.robot.command_gripper(close)
         err = self.robot.solve_ik(self.frame.pos_out(self.target_pos),
-                                  self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat)), self.dt)
+                                  self.robot.body_quat_from_train(self.frame.quat_out(self.target_quat)), self.dt,
+                                  extra_limits=self.robot.skill_limits)
         self.robot.step(self.substeps)
         return err

@@ -174,9 +174,11 @@ class Robot:
     """Live handle on a robot inside a compiled scene (model + data)."""
 
     def __init__(self, rcfg, model: mujoco.MjModel, data: mujoco.MjData, spec: mujoco.MjSpec,
-                 prefix: str = ROBOT_PREFIX, table_clearance: float = 0.0):
+                 prefix: str = ROBOT_PREFIX, table_clearance: float = 0.0, skill_table_clearance: float = 0.0):
         """``table_clearance`` > 0 (``runtime.motion.arm_table_clearance``): ``move_limits`` keep
-        the arm's links this far above the table top (``vdemo.deploy.table_clearance``)."""
+        the arm's links this far above the table top (``vdemo.deploy.table_clearance``);
+        ``skill_table_clearance`` (``runtime.motion.skill_table_clearance``): ``skill_limits``, the
+        same for the IK of a learned skill's targets."""
         self.cfg, self.model, self.data = rcfg, model, data
         name = lambda n: f"{prefix}{n}"
         self.ids = RobotIds(
@@ -197,7 +199,7 @@ class Robot:
         # IK runs on the robot alone (same base pose as in the scene: the world origin), so the
         # scene's free objects never enter the QP
         ik_spec = load_robot_spec(rcfg)
-        if table_clearance > 0:
+        if table_clearance > 0 or skill_table_clearance > 0:
             add_table_plane(ik_spec)
         self.ik_model = ik_spec.compile()
         ik_key = mujoco.mj_name2id(self.ik_model, mujoco.mjtObj.mjOBJ_KEY, rcfg.home_key)
@@ -210,10 +212,11 @@ class Robot:
         self.limits = [mink.ConfigurationLimit(self.ik_model),
                        mink.VelocityLimit(self.ik_model, {j: rcfg.max_joint_velocity for j in rcfg.arm_joints})]
         self._joint_range = self.limits[:1]  # solves on the robot alone that no decision period bounds
-        # the runtime's own moves keep the arm off the table; a skill's IK does not: with it, the
+        # a skill's IK keeps the arm nearer the table than the runtime's moves: at 2 cm the
         # Panda's side pickUps of cubes stalled (100 -> 84 %, docs/results.md)
-        self.move_limits = ((table_limit(self.ik_model, subtree(self.ik_model, hand_root(self.ik_model, rcfg)), ik_key,
-                                         table_clearance),) if table_clearance > 0 else ())
+        hand = subtree(self.ik_model, hand_root(self.ik_model, rcfg))
+        self.move_limits, self.skill_limits = (
+            (table_limit(self.ik_model, hand, ik_key, c),) if c > 0 else () for c in (table_clearance, skill_table_clearance))
         self.q_target = None  # arm joint targets
         # velocity feed-forward (``velocity_feedforward``, ``step``): a position servo, force =
         # kp (ctrl - q) - kd qdot (+ joint damping), trails a target moving at v by

@@ -114,7 +114,9 @@ def run_episode(dcfg, *, on_step=None, policies=None) -> dict:
     spec = build_tabletop(rcfg, [(n, s, xy) for n, (s, xy) in layout.items()], box_xy)
     model = spec.compile()
     data = mujoco.MjData(model)
-    robot = Robot(rcfg, model, data, spec, table_clearance=dcfg.runtime.motion.arm_table_clearance)
+    motion = dcfg.runtime.motion
+    robot = Robot(rcfg, model, data, spec, table_clearance=motion.arm_table_clearance,
+                  skill_table_clearance=motion.skill_table_clearance)
     robot.reset_home()
     mujoco.mj_step(model, data, 50)
     runtime = Runtime(dcfg.runtime, robot, model, data, grid, {n: s for n, (s, _) in layout.items()}, box_xy,
