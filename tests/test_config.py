@@ -90,6 +90,7 @@ def test_task_phases_are_checked_too():
     ("deploy", "runtime.pick.grasp_yaw=sideways", "runtime.pick.grasp_yaw"),
     ("deploy", "runtime.pick.side_from_front=-0.08", "runtime.pick.side_from_front"),
     ("deploy", "runtime.motion.arm_table_clearance=-0.01", "runtime.motion.arm_table_clearance"),
+    ("deploy", "runtime.motion.skill_table_clearance=-0.01", "runtime.motion.skill_table_clearance"),
     ("deploy", "obstacles=-1", "obstacles"),
     ("deploy", "object=glass", "object"),
     ("deploy", "mode=diag", "mode"),

@@ -7,8 +7,10 @@ stopped 31 mm short ("target not reached (IK)", clear-and-place seed 3, episode 
 the IK model gets the table top as the plane z = 0 of the robot's base frame (the scene's
 table top, ``deploy.tabletop``) and every collision geom of the arm that is clear of the
 plane at the home keyframe keeps ``clearance`` from it. The hand (``deploy.arm.hand_root`` and
-what hangs from it) is left out, and a skill's own IK goes without the limit
-(``Robot.move_limits``): with it, the Panda's side pickUps of cubes stalled, 100 -> 84 %.
+what hangs from it) is left out. A skill's own IK keeps a smaller clearance
+(``Robot.skill_limits``, 5 mm, against the moves' ``Robot.move_limits``, 2 cm): at 2 cm the
+Panda's side pickUps of cubes stalled, 100 -> 84 %; with none, the Panda + 2F-85's place took
+link5 onto the table (pick-and-place deploy seed 4, side cube).
 """
 
 from __future__ import annotations
